@@ -1,0 +1,41 @@
+# SPDX-License-Identifier: Apache-2.0
+from glob import glob
+
+from setuptools import find_packages, setup
+
+PACKAGE = 'tipover_monitor'
+
+setup(
+    name=PACKAGE,
+    version='0.1.0',
+    packages=find_packages(include=[PACKAGE, f'{PACKAGE}.*']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', [f'resource/{PACKAGE}']),
+        (f'share/{PACKAGE}', ['package.xml']),
+        (f'share/{PACKAGE}/launch', sorted(glob('launch/*.launch.py'))),
+        (f'share/{PACKAGE}/config', sorted(glob('config/*.yaml'))),
+        (f'share/{PACKAGE}/config/scenarios', sorted(glob('config/scenarios/*.yaml'))),
+    ],
+    # Dependencies come from package.xml (rosdep) or requirements/*.txt (pip); the ROS ones
+    # are not pip-installable under their ROS names.
+    install_requires=['setuptools'],
+    zip_safe=True,
+    maintainer='tipover_monitor engineering',
+    maintainer_email='engineering@tipover-monitor.example.com',
+    description='Predictive tip-over monitor for hydraulic mobile manipulators (ROS 2).',
+    license='Apache-2.0',
+    python_requires='>=3.11',
+    entry_points={
+        'console_scripts': [
+            'simulator = tipover_monitor.nodes.simulator:main',
+            'predictor = tipover_monitor.nodes.predictor:main',
+            'warning = tipover_monitor.nodes.warning:main',
+            'scenario_player = tipover_monitor.nodes.scenario_player:main',
+            'limiter = tipover_monitor.nodes.limiter:main',
+            'bag_record = tipover_monitor.bag.record:main',
+            'bag_replay = tipover_monitor.bag.replay:main',
+            'bag_analyze = tipover_monitor.bag.analyze:main',
+            'validation_report = tipover_monitor.report.validation:main',
+        ],
+    },
+)

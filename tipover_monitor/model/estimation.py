@@ -1,0 +1,133 @@
+# SPDX-License-Identifier: Apache-2.0
+"""State estimation from what a real machine measures (no access to the plant's internals).
+
+Measured: q (joint encoders/inclinometers + base odometry), qd, spool positions, the four
+cylinder chamber pressures. Not measured, estimated here:
+
+* the LuGre bristle deflections z_r, z_f: eq. (13)-(14) integrated along the *measured* edge
+  slip velocities, each step exactly (z relaxes to its steady state eta(v) sgn(v) / sigma0 with
+  rate sigma0 |v| / eta(v) for v held over the step);
+* the payload: from the measured pressures, joint torques tau_j = F_cyl,j dL/dtheta_j
+  (j = boom, stick) against the model, tau = tau_0(q, qd, qdd) + m_p phi(q, qd, qdd), which is
+  affine in the payload mass m_p (a point mass at the grapple). Exponentially weighted least
+  squares over both joints and time; ``phi`` weighs the samples, so a far-out load (large
+  moment) counts most.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+import math
+
+import numpy as np
+
+from . import packing as K
+from .ground import stribeck
+from .hydraulics import V_COULOMB, cylinder_length
+from .machine import Machine
+from .state import N_X
+
+
+class BristleObserver:
+    """z_r, z_f from measured base motion, eq. (13)-(14), exact per-step update."""
+
+    def __init__(self, machine: Machine) -> None:
+        self.P = machine.P
+        self.z = np.zeros(2)
+
+    def reset(self) -> None:
+        self.z[:] = 0.0
+
+    def update(self, q: np.ndarray, qd: np.ndarray, dt: float) -> np.ndarray:
+        P = self.P
+        s3 = math.sin(q[2])
+        v = (qd[0] + P[K.BR] * s3 * qd[2], qd[0] - P[K.BF] * s3 * qd[2])
+        for i in range(2):
+            vi = v[i]
+            if vi == 0.0 or dt <= 0.0:
+                continue
+            eta = stribeck(vi, P)
+            z_ss = math.copysign(eta / P[K.SIG0], vi)
+            rate = P[K.SIG0] * abs(vi) / eta
+            self.z[i] = z_ss + (self.z[i] - z_ss) * math.exp(-rate * dt)
+        return self.z.copy()
+
+
+def joint_torques_from_pressures(machine: Machine, q: np.ndarray, qd: np.ndarray,
+                                 pressures: np.ndarray) -> np.ndarray:
+    """(tau_boom, tau_stick) N m from chamber pressures (p_bh, p_br, p_sh, p_sr) Pa."""
+    P = machine.P
+    out = np.empty(2)
+    for k, (joint, off) in enumerate(((3, K.CYL_BOOM), (4, K.CYL_STICK))):
+        _, dl = cylinder_length(q[joint], P, off)
+        yd = dl * qd[joint]
+        f = (pressures[2 * k] * P[off + K.AH] - pressures[2 * k + 1] * P[off + K.AR]
+             - P[off + K.BVISC] * yd - P[off + K.FCOUL] * math.tanh(yd / V_COULOMB))
+        out[k] = f * dl
+    return out
+
+
+class PayloadEstimator:
+    """Exponentially weighted least squares of the payload mass (kg) from pressures.
+
+    ``time_constant`` (s) sets the forgetting; ``prior`` (kg) seeds the estimate with weight
+    ``prior_weight`` (in units of phi^2 s). ``valid`` turns True once enough information came in.
+    """
+
+    def __init__(self, machine: Machine, prior: float = 0.0, time_constant: float = 3.0,
+                 prior_weight: float = 300.0, max_payload: float = 2.0e4) -> None:
+        self.m0 = Machine(replace(machine.params, payload=replace(machine.params.payload,
+                                                                  mass=0.0)))
+        self.m1 = Machine(replace(machine.params, payload=replace(machine.params.payload,
+                                                                  mass=1.0)))
+        self.tc = time_constant
+        self.max = max_payload
+        self.prior = prior
+        self.prior_weight = prior_weight
+        self.sxx = 0.0
+        self.sxy = 0.0
+        self.info = 0.0
+
+    def _regressor(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> tuple[np.ndarray,
+                                                                                 np.ndarray]:
+        M0, M1 = self.m0.mass_matrix(q), self.m1.mass_matrix(q)
+        C0, C1 = self.m0.coriolis(q, qd), self.m1.coriolis(q, qd)
+        G0, G1 = self.m0.gravity(q), self.m1.gravity(q)
+        tau0 = M0 @ qdd + C0 + G0
+        phi = (M1 - M0) @ qdd + (C1 - C0) + (G1 - G0)
+        return tau0[3:5], phi[3:5]
+
+    def update(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, tau: np.ndarray,
+               dt: float) -> float:
+        """Add one sample (measured joint torques tau of boom, stick); return the estimate."""
+        tau0, phi = self._regressor(np.asarray(q, float), np.asarray(qd, float),
+                                    np.asarray(qdd, float))
+        lam = math.exp(-dt / self.tc) if self.tc > 0 else 0.0
+        self.sxx = lam * self.sxx + float(phi @ phi) * dt
+        self.sxy = lam * self.sxy + float(phi @ (np.asarray(tau, float) - tau0)) * dt
+        self.info = self.sxx
+        return self.estimate
+
+    @property
+    def estimate(self) -> float:
+        w0 = self.prior_weight  # phi^2 ~ 3e3 (N m/kg)^2: the default seeds ~0.1 s of data
+        m = (self.sxy + w0 * self.prior) / (self.sxx + w0)
+        return float(min(max(m, 0.0), self.max))
+
+    @property
+    def valid(self) -> bool:
+        return self.sxx > 10.0 * self.prior_weight
+
+
+def state_from_measurements(q: np.ndarray, qd: np.ndarray, z: np.ndarray, spool: np.ndarray,
+                            pressures: np.ndarray) -> np.ndarray:
+    """Assemble the 18-state (``state.py``) from measured and estimated parts."""
+    x = np.empty(N_X)
+    x[0:5] = q
+    x[5:10] = qd
+    x[10:12] = z
+    x[12:14] = spool
+    x[14:18] = pressures
+    if not np.all(np.isfinite(x)):
+        raise ValueError('state estimate contains NaN or inf')
+    return x

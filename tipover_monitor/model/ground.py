@@ -1,0 +1,95 @@
+# SPDX-License-Identifier: Apache-2.0
+"""Ground contact: Kelvin-Voigt suspension with unilateral contact + LuGre friction, eq. (9)-(17).
+
+Edges A (rear) and B (front) sit on the line through the pitch pivot G, at br behind and bf ahead
+of it. Heights and horizontal velocities:
+
+    h_A = q2 - br sin q3,  h_B = q2 + bf sin q3,
+    xd_A = qd1 + br sin q3 qd3,  xd_B = qd1 - bf sin q3 qd3.
+
+Normal forces (eq. 9-10) are unilateral: zero once an edge has risen to the undeformed spring
+length x0 (the tyre leaves the ground), and clipped at zero while in contact (a wheel cannot
+pull the ground). Friction (eq. 11-16) is LuGre with bristle states z_r, z_f.
+
+Generalized ground forces tau_ext (eq. 4 sign: tau = M qdd + C + G + tau_ext), selectable:
+
+* ``virtual_work`` (default): tau_ext = -(J_A^T f_A + J_B^T f_B) with the force on the machine
+  f = (-F^f, F^n) at each edge and J the edge Jacobians. Its friction lever arm on q3 is
+  +/- b sin q3, the one that makes the friction power equal F^f * xd (the LuGre slip velocity),
+  so friction only ever dissipates.
+* ``eq17``: eq. (17) as printed, friction lever arms q2 -/+ b sin q3 (the edge heights).
+* ``no_skid``: the seed's ref. 2 model: q1 is held, bristles frozen, no friction state.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from . import packing as K
+
+# output slots of :func:`ground_forces`
+FN_R, FN_F, FF_R, FF_F, ZD_R, ZD_F, H_A, H_B, V_A, V_B, JZ_R, JZ_F = range(12)
+TAU0 = 12
+N_GA = 17
+
+
+@njit(cache=True, error_model='numpy')
+def stribeck(v, P):
+    """eta(v) of eq. (3)/(15): mu_c + (mu_s - mu_c) exp(-|v/v_s|^alpha)."""
+    return P[K.MUC] + (P[K.MUS] - P[K.MUC]) * math.exp(-(abs(v / P[K.VS]) ** P[K.ALPHA]))
+
+
+@njit(cache=True, error_model='numpy')
+def normal_force(h, hd, k, c, x0):
+    """Unilateral Kelvin-Voigt force, eq. (9)/(10): 0 when lifted (h >= x0), never pulling."""
+    if h >= x0:
+        return 0.0
+    f = -k * (h - x0) - c * hd
+    return f if f > 0.0 else 0.0
+
+
+@njit(cache=True, error_model='numpy')
+def ground_forces(q, qd, z_r, z_f, P, out):
+    """Contact and friction forces and tau_ext into ``out`` (N_GA,); see the slot constants."""
+    s3, c3 = math.sin(q[2]), math.cos(q[2])
+    br, bf, x0 = P[K.BR], P[K.BF], P[K.X0]
+    h_a = q[1] - br * s3
+    h_b = q[1] + bf * s3
+    hd_a = qd[1] - br * c3 * qd[2]
+    hd_b = qd[1] + bf * c3 * qd[2]
+    v_a = qd[0] + br * s3 * qd[2]
+    v_b = qd[0] - bf * s3 * qd[2]
+    fn_r = normal_force(h_a, hd_a, P[K.KR], P[K.CR], x0)
+    fn_f = normal_force(h_b, hd_b, P[K.KF], P[K.CF], x0)
+    mode = int(P[K.GROUND])
+    sig0, sig1, sig2 = P[K.SIG0], P[K.SIG1], P[K.SIG2]
+    if mode == 2 or P[K.FRIC_ON] == 0.0:
+        zd_r = 0.0
+        zd_f = 0.0
+        ff_r = 0.0
+        ff_f = 0.0
+        jz_r = 0.0
+        jz_f = 0.0
+    else:
+        eta_r = stribeck(v_a, P)
+        eta_f = stribeck(v_b, P)
+        jz_r = -sig0 * abs(v_a) / eta_r
+        jz_f = -sig0 * abs(v_b) / eta_f
+        zd_r = v_a + jz_r * z_r  # eq. (13)
+        zd_f = v_b + jz_f * z_f  # eq. (14)
+        ff_r = (sig0 * z_r + sig1 * zd_r + sig2 * v_a) * fn_r  # eq. (11)
+        ff_f = (sig0 * z_f + sig1 * zd_f + sig2 * v_b) * fn_f  # eq. (12)
+    out[FN_R], out[FN_F], out[FF_R], out[FF_F] = fn_r, fn_f, ff_r, ff_f
+    out[ZD_R], out[ZD_F], out[H_A], out[H_B] = zd_r, zd_f, h_a, h_b
+    out[V_A], out[V_B], out[JZ_R], out[JZ_F] = v_a, v_b, jz_r, jz_f
+    out[TAU0 + 0] = ff_f + ff_r
+    out[TAU0 + 1] = -fn_f - fn_r
+    normal = fn_r * br * c3 - fn_f * bf * c3
+    if mode == 1:  # eq. (17) as printed
+        out[TAU0 + 2] = ff_r * h_a + ff_f * h_b + normal
+    else:  # virtual work through the edge Jacobians
+        out[TAU0 + 2] = ff_r * br * s3 - ff_f * bf * s3 + normal
+    out[TAU0 + 3] = 0.0
+    out[TAU0 + 4] = 0.0

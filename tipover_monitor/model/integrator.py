@@ -1,0 +1,233 @@
+# SPDX-License-Identifier: Apache-2.0
+"""Fixed-step compiled integrator for real-time and predictive use.
+
+Scheme: the two-stage Rosenbrock-W method ROS2 (Verwer, Spee, Blom & Hundsdorfer, SIAM J.
+Sci. Comput. 20, 1999), gamma = 1 + 1/sqrt(2), second order for *any* approximate Jacobian W.
+W is the diagonal of the stiff self-couplings the model returns (chamber pressures, whose
+relief and orifice terms and small end-of-stroke volumes make them stiff; the LuGre bristle
+states; the spools): those are integrated L-stably, the moderate mechanical modes (suspension
+~3 Hz, oil columns < 40 Hz) explicitly. Stable and accurate at 1-2 ms steps where explicit RK4
+diverges on the stiff chambers.
+
+Every step is checked: a non-finite state, a singular mass matrix or an out-of-domain state
+(|pressures| beyond 10x relief, |qd| > 50) stops the rollout with ``STATUS_DIVERGED`` and the
+time; an overturn (|q3| > 0.35 rad, or an edge lifted with the CoM beyond the other edge) stops
+it with ``STATUS_OVERTURNED``. Results past such a point are never returned as valid.
+
+The rollout also tracks, on every step, the stability summary the predictor needs (min
+load-transfer margin, first unloading and first lift-off of each edge), so what-if batches
+need not store trajectories.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+import numpy as np
+
+from . import ground as GR
+from . import packing as K
+from .planar_dynamics import body_points
+from .rhs import AUX_G, N_AUX, WORK_SHAPE, rhs
+
+GAMMA = 1.0 + 1.0 / math.sqrt(2.0)
+OVERTURN_PITCH = 0.35  # rad
+
+STATUS_OK = 0
+STATUS_DIVERGED = 1
+STATUS_OVERTURNED = 2
+
+# summary slots
+(S_STATUS, S_STEPS, S_MIN_MARGIN, S_T_MIN_MARGIN, S_T_UNLOAD, S_UNLOAD_EDGE, S_T_LIFT,
+ S_LIFT_EDGE, S_T_END, S_MAX_LIFT_A, S_MAX_LIFT_B, S_MIN_FN_R, S_MIN_FN_F) = range(13)
+N_SUMMARY = 13
+EDGE_NONE = 0
+EDGE_REAR = 1
+EDGE_FRONT = 2
+
+
+@njit(cache=True, error_model='numpy')
+def command_at(t, ut, uv, out):
+    """Valve command at time t: linear interpolation of the table (ut, uv), held at the ends."""
+    n = ut.shape[0]
+    if n == 1 or t <= ut[0]:
+        out[0], out[1] = uv[0, 0], uv[0, 1]
+        return
+    if t >= ut[n - 1]:
+        out[0], out[1] = uv[n - 1, 0], uv[n - 1, 1]
+        return
+    lo, hi = 0, n - 1
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if ut[mid] <= t:
+            lo = mid
+        else:
+            hi = mid
+    w = (t - ut[lo]) / (ut[hi] - ut[lo])
+    out[0] = uv[lo, 0] + w * (uv[hi, 0] - uv[lo, 0])
+    out[1] = uv[lo, 1] + w * (uv[hi, 1] - uv[lo, 1])
+
+
+@njit(cache=True, error_model='numpy')
+def load_margin(fn_r, fn_f):
+    """Normalized load-transfer margin: min(Fn) / mean(Fn); 1 even, 0 an edge unloaded."""
+    s = fn_r + fn_f
+    if s <= 0.0:
+        return 0.0
+    return 2.0 * min(fn_r, fn_f) / s
+
+
+@njit(cache=True, error_model='numpy')
+def _domain_ok(x, P):
+    for i in range(18):
+        if not math.isfinite(x[i]):
+            return False
+    lim = 10.0 * P[K.PRELIEF]
+    for i in range(14, 18):
+        if abs(x[i]) > lim:
+            return False
+    for i in range(5, 10):
+        if abs(x[i]) > 50.0:
+            return False
+    return True
+
+
+@njit(cache=True, error_model='numpy')
+def _overturned(x, P, pts):
+    if abs(x[2]) > OVERTURN_PITCH:
+        return True
+    h_a = x[1] - P[K.BR] * math.sin(x[2])
+    h_b = x[1] + P[K.BF] * math.sin(x[2])
+    if h_a <= P[K.X0] and h_b <= P[K.X0]:
+        return False
+    body_points(x[0:5], P, pts)
+    m_tot = P[K.M3] + P[K.M4] + P[K.M5]
+    xc = (P[K.M3] * pts[4, 0] + P[K.M4] * pts[5, 0] + P[K.M5] * pts[6, 0]) / m_tot
+    c3 = math.cos(x[2])
+    if h_a > P[K.X0] and xc > x[0] + P[K.BF] * c3:
+        return True
+    if h_b > P[K.X0] and xc < x[0] - P[K.BR] * c3:
+        return True
+    return False
+
+
+@njit(cache=True, error_model='numpy')
+def ros2_step(x, t, dt, ut, uv, P, x_new, aux, scratch, W):
+    """One ROS2 step from (t, x) into x_new; ``aux`` holds the outputs at (t, x). -> ok."""
+    u = scratch[0:2]
+    f1 = scratch[2:20]
+    jd = scratch[20:38]
+    k1 = scratch[38:56]
+    x1 = scratch[56:74]
+    f2 = scratch[74:92]
+    jd2 = scratch[92:110]
+    aux2 = scratch[110:110 + N_AUX]
+    command_at(t, ut, uv, u)
+    if not rhs(x, u, P, f1, jd, aux, W):
+        return False
+    for i in range(18):
+        w = 1.0 / (1.0 - GAMMA * dt * jd[i])
+        k1[i] = f1[i] * w
+        x1[i] = x[i] + dt * k1[i]
+    command_at(t + dt, ut, uv, u)
+    if not rhs(x1, u, P, f2, jd2, aux2, W):
+        return False
+    for i in range(18):
+        w = 1.0 / (1.0 - GAMMA * dt * jd[i])
+        k2 = (f2[i] - 2.0 * k1[i]) * w
+        x_new[i] = x[i] + dt * (1.5 * k1[i] + 0.5 * k2)
+    return True
+
+
+@njit(cache=True, error_model='numpy')
+def rollout(x0, t0, ut, uv, dt, n_steps, sample_every, P, xs, auxs, summary):
+    """Integrate n_steps of dt from (t0, x0) under the command table (ut, uv).
+
+    Every ``sample_every`` steps (and at step 0) the state goes into ``xs`` and the outputs into
+    ``auxs`` (rows = n_steps // sample_every + 1, rows past an early stop are left NaN). The
+    stability summary goes into ``summary`` (N_SUMMARY,). Times are relative to t0 except that
+    the command table is looked up at absolute time t0 + t.
+    """
+    x = x0.copy()
+    x_new = np.empty(18)
+    aux = np.empty(N_AUX)
+    scratch = np.empty(110 + N_AUX)
+    pts = np.empty((7, 2))
+    W = np.empty(WORK_SHAPE)
+    for i in range(xs.shape[0]):
+        for j in range(18):
+            xs[i, j] = np.nan
+        for j in range(auxs.shape[1]):
+            auxs[i, j] = np.nan
+    summary[S_STATUS] = STATUS_OK
+    summary[S_MIN_MARGIN] = 2.0
+    summary[S_T_MIN_MARGIN] = 0.0
+    summary[S_T_UNLOAD] = np.nan
+    summary[S_UNLOAD_EDGE] = EDGE_NONE
+    summary[S_T_LIFT] = np.nan
+    summary[S_LIFT_EDGE] = EDGE_NONE
+    summary[S_MAX_LIFT_A] = -np.inf
+    summary[S_MAX_LIFT_B] = -np.inf
+    summary[S_MIN_FN_R] = np.inf
+    summary[S_MIN_FN_F] = np.inf
+    x0h = P[K.X0]
+    k = 0
+    while True:
+        t = k * dt
+        ok = ros2_step(x, t0 + t, dt, ut, uv, P, x_new, aux, scratch, W) if k < n_steps else True
+        if k == n_steps:  # outputs at the final state
+            u = scratch[0:2]
+            command_at(t0 + t, ut, uv, u)
+            ok = rhs(x, u, P, scratch[2:20], scratch[20:38], aux, W)
+        if not ok:
+            summary[S_STATUS] = STATUS_DIVERGED
+            break
+        fn_r = aux[AUX_G + GR.FN_R]
+        fn_f = aux[AUX_G + GR.FN_F]
+        m = load_margin(fn_r, fn_f)
+        if m < summary[S_MIN_MARGIN]:
+            summary[S_MIN_MARGIN] = m
+            summary[S_T_MIN_MARGIN] = t
+        summary[S_MIN_FN_R] = min(summary[S_MIN_FN_R], fn_r)
+        summary[S_MIN_FN_F] = min(summary[S_MIN_FN_F], fn_f)
+        if math.isnan(summary[S_T_UNLOAD]) and (fn_r <= 0.0 or fn_f <= 0.0):
+            summary[S_T_UNLOAD] = t
+            summary[S_UNLOAD_EDGE] = EDGE_REAR if fn_r <= 0.0 else EDGE_FRONT
+        lift_a = aux[AUX_G + GR.H_A] - x0h
+        lift_b = aux[AUX_G + GR.H_B] - x0h
+        summary[S_MAX_LIFT_A] = max(summary[S_MAX_LIFT_A], lift_a)
+        summary[S_MAX_LIFT_B] = max(summary[S_MAX_LIFT_B], lift_b)
+        if math.isnan(summary[S_T_LIFT]) and (lift_a > 0.0 or lift_b > 0.0):
+            summary[S_T_LIFT] = t
+            summary[S_LIFT_EDGE] = EDGE_REAR if lift_a > 0.0 else EDGE_FRONT
+        if k % sample_every == 0:
+            r = k // sample_every
+            for j in range(18):
+                xs[r, j] = x[j]
+            for j in range(N_AUX):
+                auxs[r, j] = aux[j]
+        if k == n_steps:
+            break
+        if not _domain_ok(x_new, P):
+            summary[S_STATUS] = STATUS_DIVERGED
+            summary[S_T_END] = t + dt
+            summary[S_STEPS] = k + 1
+            return
+        for j in range(18):
+            x[j] = x_new[j]
+        k += 1
+        if _overturned(x, P, pts):
+            summary[S_STATUS] = STATUS_OVERTURNED
+            break
+    summary[S_STEPS] = k
+    summary[S_T_END] = k * dt
+
+
+@njit(cache=True, error_model='numpy')
+def rollout_batch(x0, t0, ut, uvs, dt, n_steps, P, summaries):
+    """What-if batch: one rollout per command table ``uvs[b]``, summaries only (B, N_SUMMARY)."""
+    xs = np.empty((1, 18))
+    auxs = np.empty((1, N_AUX))
+    for b in range(uvs.shape[0]):
+        rollout(x0, t0, ut, uvs[b], dt, n_steps, n_steps + 1, P, xs, auxs, summaries[b])

@@ -1,0 +1,175 @@
+# SPDX-License-Identifier: Apache-2.0
+"""Fast path of the rigid-body dynamics: M(q), C(q, qd), G(q) of eq. (4) in closed planar form.
+
+The seed's chain (Table I) moves in the vertical plane of frame 0 (x0 up, z0 forward, all
+revolute axes along y0). Writing X = forward (z0) and Y = up (x0), every body is a planar rigid
+body with absolute angle phi_3 = q3, phi_4 = q3 + q4, phi_5 = q3 + q4 + q5 and
+
+    M = sum_b m_b J_b^T J_b + I_b w_b w_b^T,    C = sum_b m_b J_b^T (dJ_b/dt qd),
+    G = sum_b m_b g J_b^T e_Y,
+
+where J_b is the CoG Jacobian and w_b the angular Jacobian. For point masses J^T dJ/dt is
+exactly the Christoffel form, so :func:`coriolis_matrix` N satisfies dM/dt - 2N skew and C = N qd.
+This agrees with the trace formulation of eq. (5)-(8) (``dynamics_reference.py``) to round-off;
+the tests hold it to 1e-9 relative. Compiled with numba (``cache=True``), allocation-free: the
+callers pass the output arrays.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+import numpy as np
+
+from . import packing as K
+
+
+@njit(cache=True, error_model='numpy')
+def body_points(q, P, pts):
+    """Planar points (X fwd, Y up), rows: G, O3 (boom foot), O4 (stick pivot), O5 (grapple),
+    CoG of base, boom, stick+payload. ``pts`` is (7, 2)."""
+    c3, s3 = math.cos(q[2]), math.sin(q[2])
+    p4 = q[2] + q[3]
+    p5 = p4 + q[4]
+    c4, s4 = math.cos(p4), math.sin(p4)
+    c5, s5 = math.cos(p5), math.sin(p5)
+    gx, gy = q[0], q[1]
+    o3x = gx + P[K.A3] * c3 - P[K.D3] * s3
+    o3y = gy + P[K.A3] * s3 + P[K.D3] * c3
+    o4x = o3x + P[K.A4] * c4
+    o4y = o3y + P[K.A4] * s4
+    o5x = o4x + P[K.A5] * c5
+    o5y = o4y + P[K.A5] * s5
+    pts[0, 0], pts[0, 1] = gx, gy
+    pts[1, 0], pts[1, 1] = o3x, o3y
+    pts[2, 0], pts[2, 1] = o4x, o4y
+    pts[3, 0], pts[3, 1] = o5x, o5y
+    pts[4, 0] = o3x + P[K.C3X] * c3 - P[K.C3Y] * s3
+    pts[4, 1] = o3y + P[K.C3X] * s3 + P[K.C3Y] * c3
+    pts[5, 0] = o4x + P[K.C4X] * c4 - P[K.C4Y] * s4
+    pts[5, 1] = o4y + P[K.C4X] * s4 + P[K.C4Y] * c4
+    pts[6, 0] = o5x + P[K.C5X] * c5 - P[K.C5Y] * s5
+    pts[6, 1] = o5y + P[K.C5X] * s5 + P[K.C5Y] * c5
+
+
+@njit(cache=True, error_model='numpy')
+def body_jacobian(b, pts, J):
+    """CoG Jacobian of body b (0 base, 1 boom, 2 stick): J (3, 5) rows X, Y, angle."""
+    px, py = pts[4 + b, 0], pts[4 + b, 1]
+    for j in range(5):
+        J[0, j] = 0.0
+        J[1, j] = 0.0
+        J[2, j] = 0.0
+    J[0, 0] = 1.0
+    J[1, 1] = 1.0
+    for k in range(b + 1):  # revolute joints 3..3+b with pivots G, O3, O4
+        J[0, 2 + k] = -(py - pts[k, 1])
+        J[1, 2 + k] = px - pts[k, 0]
+        J[2, 2 + k] = 1.0
+
+
+@njit(cache=True, error_model='numpy')
+def mcg(q, qd, P, pts, J, M, C, G):
+    """Fill M (5, 5), C (5,), G (5,) of eq. (4) at (q, qd); pts (7, 2), J (3, 5) are scratch."""
+    body_points(q, P, pts)
+    w3 = qd[2]
+    w4 = w3 + qd[3]
+    w5 = w4 + qd[4]
+    for i in range(5):
+        C[i] = 0.0
+        G[i] = 0.0
+        for j in range(5):
+            M[i, j] = 0.0
+    g = P[K.GRAV]
+    for b in range(3):
+        m = P[K.M3 + 4 * b]
+        inertia = P[K.I3 + 4 * b]
+        body_jacobian(b, pts, J)
+        # velocity-product acceleration of the CoG (qdd = 0): -sum_k w_k^2 (segment of body k)
+        px, py = pts[4 + b, 0], pts[4 + b, 1]
+        if b == 0:
+            ax = -w3 * w3 * (px - pts[0, 0])
+            ay = -w3 * w3 * (py - pts[0, 1])
+        elif b == 1:
+            ax = -w3 * w3 * (pts[1, 0] - pts[0, 0]) - w4 * w4 * (px - pts[1, 0])
+            ay = -w3 * w3 * (pts[1, 1] - pts[0, 1]) - w4 * w4 * (py - pts[1, 1])
+        else:
+            ax = (-w3 * w3 * (pts[1, 0] - pts[0, 0]) - w4 * w4 * (pts[2, 0] - pts[1, 0])
+                  - w5 * w5 * (px - pts[2, 0]))
+            ay = (-w3 * w3 * (pts[1, 1] - pts[0, 1]) - w4 * w4 * (pts[2, 1] - pts[1, 1])
+                  - w5 * w5 * (py - pts[2, 1]))
+        for i in range(5):
+            C[i] += m * (J[0, i] * ax + J[1, i] * ay)
+            G[i] += m * g * J[1, i]
+            for j in range(i, 5):
+                M[i, j] += m * (J[0, i] * J[0, j] + J[1, i] * J[1, j]) + inertia * J[2, i] * J[2, j]
+    for i in range(5):
+        for j in range(i):
+            M[i, j] = M[j, i]
+
+
+@njit(cache=True, error_model='numpy')
+def potential_energy(q, P, pts):
+    """V = sum_b m_b g Y_b (zero at the frame-0 origin height), J."""
+    body_points(q, P, pts)
+    v = 0.0
+    for b in range(3):
+        v += P[K.M3 + 4 * b] * P[K.GRAV] * pts[4 + b, 1]
+    return v
+
+
+def coriolis_matrix(q: np.ndarray, qd: np.ndarray, P: np.ndarray) -> np.ndarray:
+    """Christoffel-form N(q, qd) (5, 5): C = N qd, dM/dt - 2N skew-symmetric."""
+    pts = np.zeros((7, 2))
+    body_points(q, P, pts)
+    J = np.zeros((3, 5))
+    w = np.cumsum(qd[2:5])
+    N = np.zeros((5, 5))
+    piv_vel = np.zeros((3, 2))  # velocities of G, O3, O4
+    pv = np.array([qd[0], qd[1]])
+    piv_vel[0] = pv
+    for k in range(2):
+        seg = pts[k + 1] - pts[k]
+        pv = pv + w[k] * np.array([-seg[1], seg[0]])
+        piv_vel[k + 1] = pv
+    for b in range(3):
+        body_jacobian(b, pts, J)
+        m = P[K.M3 + 4 * b]
+        v_cog = J[:2] @ qd
+        Jd = np.zeros((2, 5))
+        for k in range(b + 1):  # d/dt perp(p - pivot_k) = perp(v_p - v_pivot_k)
+            dv = v_cog - piv_vel[k]
+            Jd[0, 2 + k] = -dv[1]
+            Jd[1, 2 + k] = dv[0]
+        N += m * J[:2].T @ Jd
+    return N
+
+
+@njit(cache=True, error_model='numpy')
+def solve_spd(A, b, n, x, L, y):
+    """Solve A x = b for the leading n x n block of SPD A by Cholesky; L (5, 5), y (5,) scratch.
+
+    Returns False if A is not positive definite."""
+    for i in range(n):
+        for j in range(i + 1):
+            s = A[i, j]
+            for k in range(j):
+                s -= L[i, k] * L[j, k]
+            if i == j:
+                if s <= 0.0:
+                    return False
+                L[i, i] = math.sqrt(s)
+            else:
+                L[i, j] = s / L[j, j]
+    for i in range(n):
+        s = b[i]
+        for k in range(i):
+            s -= L[i, k] * y[k]
+        y[i] = s / L[i, i]
+    for i in range(n - 1, -1, -1):
+        s = y[i]
+        for k in range(i + 1, n):
+            s -= L[k, i] * x[k]
+        x[i] = s / L[i, i]
+    return True

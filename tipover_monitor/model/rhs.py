@@ -1,0 +1,118 @@
+# SPDX-License-Identifier: Apache-2.0
+"""The full model as one state derivative ``xd = f(t, x, u, P)`` (layout: ``state.py``).
+
+Mechanics eq. (4): ``M(q) qdd = tau - C(q, qd) - G(q) - tau_ext(q, qd, z)`` with tau the
+cylinder torques on q4, q5 (``hydraulics.py``) and tau_ext the ground (``ground.py``).
+In the ``no_skid`` ground model q1 is held (qdd1 = 0) and the horizontal ground force is the
+constraint force, reported in the friction slots split in proportion to the normal forces.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from . import ground as GR
+from . import hydraulics as HY
+from . import packing as K
+from .planar_dynamics import mcg, solve_spd
+
+AUX_G = 0
+AUX_HB = GR.N_GA
+AUX_HS = AUX_HB + HY.N_HY
+AUX_QDD = AUX_HS + HY.N_HY
+N_AUX = AUX_QDD + 5
+WORK_SHAPE = (31, 5)  # scratch rows: pts 0-6, J 7-9, M 10-14, Ms 15-19, L 20-24, vectors 25-30
+
+
+@njit(cache=True, error_model='numpy')
+def rhs(x, u, P, xd, jd, aux, W):
+    """State derivative ``xd`` (18,), diagonal stiff Jacobian ``jd`` (18,), outputs ``aux``.
+
+    ``u`` = (u_boom, u_stick), clipped to [-1, 1]; ``W`` is scratch of ``WORK_SHAPE`` (no
+    allocation in the hot path). Returns False if M is not positive definite or qdd not finite.
+    """
+    q = x[0:5]
+    qd = x[5:10]
+    pts = W[0:7, 0:2]
+    J = W[7:10]
+    M = W[10:15]
+    Ms = W[15:20]
+    L = W[20:25]
+    C = W[25]
+    G = W[26]
+    b = W[27]
+    y = W[28]
+    bs = W[29]
+    xs = W[30]
+    mcg(q, qd, P, pts, J, M, C, G)
+    g_out = aux[AUX_G:AUX_G + GR.N_GA]
+    GR.ground_forces(q, qd, x[10], x[11], P, g_out)
+    hb = aux[AUX_HB:AUX_HB + HY.N_HY]
+    hs = aux[AUX_HS:AUX_HS + HY.N_HY]
+    for i in range(18):
+        jd[i] = 0.0
+    tau4 = 0.0
+    tau5 = 0.0
+    if P[K.HYD_ON] != 0.0:
+        d_b = HY.meter_in_demand(x[12], P, K.CYL_BOOM)
+        d_s = HY.meter_in_demand(x[13], P, K.CYL_STICK)
+        demand = d_b + d_s
+        k_share = 1.0 if demand <= P[K.QPUMP] else P[K.QPUMP] / demand
+        HY.cylinder_rates(q[3], qd[3], x[12], x[14], x[15], k_share, P, K.CYL_BOOM, hb)
+        HY.cylinder_rates(q[4], qd[4], x[13], x[16], x[17], k_share, P, K.CYL_STICK, hs)
+        tau4 = hb[HY.TAU]
+        tau5 = hs[HY.TAU]
+        tau_s = P[K.TAU_SPOOL]
+        for k in range(2):
+            uk = min(max(u[k], -1.0), 1.0)
+            xd[12 + k] = (uk - x[12 + k]) / tau_s
+            jd[12 + k] = -1.0 / tau_s
+        xd[14], xd[15] = hb[HY.PD_H], hb[HY.PD_R]
+        xd[16], xd[17] = hs[HY.PD_H], hs[HY.PD_R]
+        jd[14], jd[15] = hb[HY.J_H], hb[HY.J_R]
+        jd[16], jd[17] = hs[HY.J_H], hs[HY.J_R]
+    else:
+        for i in range(12, 18):
+            xd[i] = 0.0
+        for i in range(HY.N_HY):
+            hb[i] = 0.0
+            hs[i] = 0.0
+    for i in range(5):
+        b[i] = -C[i] - G[i] - g_out[GR.TAU0 + i]
+    b[3] += tau4
+    b[4] += tau5
+    qdd = aux[AUX_QDD:AUX_QDD + 5]
+    ok = True
+    if int(P[K.GROUND]) == 2:  # no skid: q1 held, solve the 4 x 4 block
+        for i in range(4):
+            bs[i] = b[i + 1]
+            for j in range(4):
+                Ms[i, j] = M[i + 1, j + 1]
+        ok = solve_spd(Ms, bs, 4, xs, L, y)
+        qdd[0] = 0.0
+        for i in range(4):
+            qdd[i + 1] = xs[i]
+        lam = C[0] + G[0] + g_out[GR.TAU0]
+        for j in range(1, 5):
+            lam += M[0, j] * qdd[j]
+        fn = g_out[GR.FN_R] + g_out[GR.FN_F]
+        if fn > 0.0:  # horizontal ground force on the machine is lam; F^f = -lam, split by F^n
+            g_out[GR.FF_R] = -lam * g_out[GR.FN_R] / fn
+            g_out[GR.FF_F] = -lam * g_out[GR.FN_F] / fn
+        xd[0] = 0.0
+    else:
+        ok = solve_spd(M, b, 5, qdd, L, y)
+        xd[0] = qd[0]
+    for i in range(1, 5):
+        xd[i] = qd[i]
+    for i in range(5):
+        xd[5 + i] = qdd[i]
+    if int(P[K.GROUND]) == 2:
+        xd[5] = 0.0
+    xd[10] = g_out[GR.ZD_R]
+    xd[11] = g_out[GR.ZD_F]
+    jd[10] = g_out[GR.JZ_R]
+    jd[11] = g_out[GR.JZ_F]
+    return ok and math.isfinite(qdd[0] + qdd[1] + qdd[2] + qdd[3] + qdd[4])
