@@ -44,11 +44,13 @@ def settle_base(machine: Machine, q4: float, q5: float, q1: float = 0.0) -> np.n
             dq[1 + j] = h
             Jn[:, j] = (resid(q + dq) - resid(q - dq)) / (2 * h)
         q[1:3] -= np.linalg.solve(Jn, r)
-    else:
-        raise ValueError(f'base does not settle at q4={q4:.3f}, q5={q5:.3f}')
     g = _ground_tau(machine, q)
+    converged = np.all(np.abs(resid(q)) < 1e-6 * machine.total_mass * machine.params.gravity)
     if g[GR.FN_R] <= 0.0 or g[GR.FN_F] <= 0.0:
         raise ValueError(f'pose q4={q4:.3f}, q5={q5:.3f} tips the machine statically')
+    if not converged:  # the smooth two-spring statics always solve unless an edge must pull
+        raise ValueError(f'pose q4={q4:.3f}, q5={q5:.3f} tips the machine statically '
+                         '(no equilibrium with both edges loaded)')
     return q
 
 

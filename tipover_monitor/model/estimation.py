@@ -67,6 +67,20 @@ def joint_torques_from_pressures(machine: Machine, q: np.ndarray, qd: np.ndarray
     return out
 
 
+END_ZONE = 0.01  # m: within this of a stroke end the stop may carry load the pressures miss
+
+
+def cylinders_in_stroke(machine: Machine, q: np.ndarray) -> np.ndarray:
+    """(boom, stick) True where the cylinder is clear of its end stops (pressures = load)."""
+    P = machine.P
+    out = np.empty(2, dtype=bool)
+    for k, (joint, off) in enumerate(((3, K.CYL_BOOM), (4, K.CYL_STICK))):
+        length, _ = cylinder_length(q[joint], P, off)
+        y = length - P[off + K.LCLOSED]
+        out[k] = END_ZONE < y < P[off + K.STROKE] - END_ZONE
+    return out
+
+
 class PayloadEstimator:
     """Exponentially weighted least squares of the payload mass (kg) from pressures.
 
@@ -99,9 +113,14 @@ class PayloadEstimator:
 
     def update(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, tau: np.ndarray,
                dt: float) -> float:
-        """Add one sample (measured joint torques tau of boom, stick); return the estimate."""
-        tau0, phi = self._regressor(np.asarray(q, float), np.asarray(qd, float),
-                                    np.asarray(qdd, float))
+        """Add one sample (measured joint torques tau of boom, stick); return the estimate.
+
+        A joint whose cylinder sits at an end stop is left out of the sample (the stop, not
+        the oil, may carry its load)."""
+        q = np.asarray(q, float)
+        tau0, phi = self._regressor(q, np.asarray(qd, float), np.asarray(qdd, float))
+        use = cylinders_in_stroke(self.m0, q)
+        phi = np.where(use, phi, 0.0)
         lam = math.exp(-dt / self.tc) if self.tc > 0 else 0.0
         self.sxx = lam * self.sxx + float(phi @ phi) * dt
         self.sxy = lam * self.sxy + float(phi @ (np.asarray(tau, float) - tau0)) * dt
