@@ -104,6 +104,11 @@ class SimulationResult:
     def commands(self) -> np.ndarray:
         return np.array([self.profile.at(t) for t in self.t])
 
+    @property
+    def t_overturn(self) -> float:
+        """Time of the overturn (s), NaN if the machine stayed upright."""
+        return self.t_end if self.status == 'overturned' else float('nan')
+
     def measure(self, name: str) -> np.ndarray:
         """One stability measure series by name (``stability.MEASURE_NAMES``)."""
         return self.measures[:, MEASURE_NAMES.index(name)]
