@@ -8,7 +8,7 @@ import pytest
 
 from tipover_monitor.model import ModelDivergence, load_machine
 from tipover_monitor.model.equilibrium import rest_state
-from tipover_monitor.model.rhs import N_AUX, WORK_SHAPE, rhs
+from tipover_monitor.model.rhs import N_AUX, make_work, rhs
 from tipover_monitor.model.scenario import load_scenario
 from tipover_monitor.model.simulate import simulate
 from tipover_monitor.model.valve_profile import ValveProfile
@@ -68,7 +68,7 @@ def test_divergence_is_detected_not_returned() -> None:
 
 
 def _rk4(m, x, u, dt, n):
-    xd, jd, aux, W = np.empty(18), np.empty(18), np.empty(N_AUX), np.empty(WORK_SHAPE)
+    xd, jd, aux, W = np.empty(18), np.empty(18), np.empty(N_AUX), make_work()
 
     def f(y):
         rhs(np.ascontiguousarray(y), u, m.P, xd, jd, aux, W)

@@ -14,7 +14,7 @@ import pytest
 from tipover_monitor.model import ground as GR
 from tipover_monitor.model import load_machine
 from tipover_monitor.model.equilibrium import rest_state
-from tipover_monitor.model.rhs import N_AUX, WORK_SHAPE, rhs
+from tipover_monitor.model.rhs import N_AUX, make_work, rhs
 from tipover_monitor.model.simulate import simulate
 from tipover_monitor.model.valve_profile import ValveProfile
 
@@ -22,7 +22,7 @@ from tipover_monitor.model.valve_profile import ValveProfile
 def _outputs(machine, x, u=(0.0, 0.0)):
     xd, jd, aux = np.empty(18), np.empty(18), np.empty(N_AUX)
     ok = rhs(np.ascontiguousarray(x), np.array(u, float), machine.P, xd, jd, aux,
-             np.empty(WORK_SHAPE))
+             make_work())
     assert ok
     return xd, aux
 
@@ -60,7 +60,7 @@ def test_static_equilibrium_weight_lever_rule_and_deflection(payload, q4, q5) ->
 def _heave_mode(machine, x0):
     P = machine.P
     u = np.zeros(2)
-    xd, jd, aux, W = np.empty(18), np.empty(18), np.empty(N_AUX), np.empty(WORK_SHAPE)
+    xd, jd, aux, W = np.empty(18), np.empty(18), np.empty(N_AUX), make_work()
 
     def f(x):
         rhs(np.ascontiguousarray(x), u, P, xd, jd, aux, W)

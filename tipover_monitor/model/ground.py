@@ -38,7 +38,10 @@ N_GA = 17
 @njit(cache=True, error_model='numpy')
 def stribeck(v, P):
     """eta(v) of eq. (3)/(15): mu_c + (mu_s - mu_c) exp(-|v/v_s|^alpha)."""
-    return P[K.MUC] + (P[K.MUS] - P[K.MUC]) * math.exp(-(abs(v / P[K.VS]) ** P[K.ALPHA]))
+    r = abs(v / P[K.VS])
+    alpha = P[K.ALPHA]
+    e = math.sqrt(r) if alpha == 0.5 else r ** alpha  # the seed's 0.5: sqrt is 3x cheaper
+    return P[K.MUC] + (P[K.MUS] - P[K.MUC]) * math.exp(-e)
 
 
 @njit(cache=True, error_model='numpy')

@@ -39,13 +39,14 @@ V_COULOMB = 0.01  # m/s, tanh width of the seal Coulomb friction
 @njit(cache=True, error_model='numpy')
 def sqrt_r(x, d):
     """Signed square root with a laminar region of width d (Pa)."""
-    return x / (x * x + d * d) ** 0.25
+    return x / math.sqrt(math.sqrt(x * x + d * d))
 
 
 @njit(cache=True, error_model='numpy')
 def sqrt_r_prime(x, d):
     """d sqrt_r / dx."""
-    return (0.5 * x * x + d * d) / (x * x + d * d) ** 1.25
+    r = x * x + d * d
+    return (0.5 * x * x + d * d) / (r * math.sqrt(math.sqrt(r)))
 
 
 @njit(cache=True, error_model='numpy')

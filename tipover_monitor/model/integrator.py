@@ -29,7 +29,7 @@ import numpy as np
 from . import ground as GR
 from . import packing as K
 from .planar_dynamics import body_points
-from .rhs import AUX_G, N_AUX, WORK_SHAPE, rhs
+from .rhs import AUX_G, N_AUX, make_work_nb, rhs
 
 GAMMA = 1.0 + 1.0 / math.sqrt(2.0)
 OVERTURN_PITCH = 0.35  # rad
@@ -40,8 +40,8 @@ STATUS_OVERTURNED = 2
 
 # summary slots
 (S_STATUS, S_STEPS, S_MIN_MARGIN, S_T_MIN_MARGIN, S_T_UNLOAD, S_UNLOAD_EDGE, S_T_LIFT,
- S_LIFT_EDGE, S_T_END, S_MAX_LIFT_A, S_MAX_LIFT_B, S_MIN_FN_R, S_MIN_FN_F) = range(13)
-N_SUMMARY = 13
+ S_LIFT_EDGE, S_T_END, S_MAX_LIFT_A, S_MAX_LIFT_B, S_MIN_FN_R, S_MIN_FN_F, S_LAST_ROW) = range(14)
+N_SUMMARY = 14  # S_LAST_ROW: index of the last filled sample row (-1: none)
 EDGE_NONE = 0
 EDGE_REAR = 1
 EDGE_FRONT = 2
@@ -127,15 +127,14 @@ def ros2_step(x, t, dt, ut, uv, P, x_new, aux, scratch, W):
     if not rhs(x, u, P, f1, jd, aux, W):
         return False
     for i in range(18):
-        w = 1.0 / (1.0 - GAMMA * dt * jd[i])
-        k1[i] = f1[i] * w
+        jd[i] = 1.0 / (1.0 - GAMMA * dt * jd[i])  # W^-1 (diagonal), reused by stage 2
+        k1[i] = f1[i] * jd[i]
         x1[i] = x[i] + dt * k1[i]
     command_at(t + dt, ut, uv, u)
     if not rhs(x1, u, P, f2, jd2, aux2, W):
         return False
     for i in range(18):
-        w = 1.0 / (1.0 - GAMMA * dt * jd[i])
-        k2 = (f2[i] - 2.0 * k1[i]) * w
+        k2 = (f2[i] - 2.0 * k1[i]) * jd[i]
         x_new[i] = x[i] + dt * (1.5 * k1[i] + 0.5 * k2)
     return True
 
@@ -154,7 +153,7 @@ def rollout(x0, t0, ut, uv, dt, n_steps, sample_every, P, xs, auxs, summary):
     aux = np.empty(N_AUX)
     scratch = np.empty(110 + N_AUX)
     pts = np.empty((7, 2))
-    W = np.empty(WORK_SHAPE)
+    W = make_work_nb()
     for i in range(xs.shape[0]):
         for j in range(18):
             xs[i, j] = np.nan
@@ -171,6 +170,7 @@ def rollout(x0, t0, ut, uv, dt, n_steps, sample_every, P, xs, auxs, summary):
     summary[S_MAX_LIFT_B] = -np.inf
     summary[S_MIN_FN_R] = np.inf
     summary[S_MIN_FN_F] = np.inf
+    summary[S_LAST_ROW] = -1
     x0h = P[K.X0]
     k = 0
     while True:
@@ -207,6 +207,7 @@ def rollout(x0, t0, ut, uv, dt, n_steps, sample_every, P, xs, auxs, summary):
                 xs[r, j] = x[j]
             for j in range(N_AUX):
                 auxs[r, j] = aux[j]
+            summary[S_LAST_ROW] = r
         if k == n_steps:
             break
         if not _domain_ok(x_new, P):

@@ -71,42 +71,72 @@ def body_jacobian(b, pts, J):
 
 @njit(cache=True, error_model='numpy')
 def mcg(q, qd, P, pts, J, M, C, G):
-    """Fill M (5, 5), C (5,), G (5,) of eq. (4) at (q, qd); pts (7, 2), J (3, 5) are scratch."""
+    """Fill M (5, 5), C (5,), G (5,) of eq. (4) at (q, qd); pts (7, 2) is filled with
+    :func:`body_points`, J is unused scratch (kept for the call signature).
+
+    Closed form of the sums in the module docstring: with r_bk = p_b - pivot_k (pivots G, O3,
+    O4 of joints 3, 4, 5) the Jacobian column of joint k for body b >= k is perp(r_bk), so
+    M_kl = sum_b m_b r_bk . r_bl + I_b, M_0k = -sum_b m_b r_bk,y, M_1k = sum_b m_b r_bk,x.
+    """
     body_points(q, P, pts)
     w3 = qd[2]
     w4 = w3 + qd[3]
     w5 = w4 + qd[4]
-    for i in range(5):
-        C[i] = 0.0
-        G[i] = 0.0
-        for j in range(5):
-            M[i, j] = 0.0
     g = P[K.GRAV]
-    for b in range(3):
-        m = P[K.M3 + 4 * b]
-        inertia = P[K.I3 + 4 * b]
-        body_jacobian(b, pts, J)
-        # velocity-product acceleration of the CoG (qdd = 0): -sum_k w_k^2 (segment of body k)
-        px, py = pts[4 + b, 0], pts[4 + b, 1]
-        if b == 0:
-            ax = -w3 * w3 * (px - pts[0, 0])
-            ay = -w3 * w3 * (py - pts[0, 1])
-        elif b == 1:
-            ax = -w3 * w3 * (pts[1, 0] - pts[0, 0]) - w4 * w4 * (px - pts[1, 0])
-            ay = -w3 * w3 * (pts[1, 1] - pts[0, 1]) - w4 * w4 * (py - pts[1, 1])
-        else:
-            ax = (-w3 * w3 * (pts[1, 0] - pts[0, 0]) - w4 * w4 * (pts[2, 0] - pts[1, 0])
-                  - w5 * w5 * (px - pts[2, 0]))
-            ay = (-w3 * w3 * (pts[1, 1] - pts[0, 1]) - w4 * w4 * (pts[2, 1] - pts[1, 1])
-                  - w5 * w5 * (py - pts[2, 1]))
-        for i in range(5):
-            C[i] += m * (J[0, i] * ax + J[1, i] * ay)
-            G[i] += m * g * J[1, i]
-            for j in range(i, 5):
-                M[i, j] += m * (J[0, i] * J[0, j] + J[1, i] * J[1, j]) + inertia * J[2, i] * J[2, j]
+    m3, m4, m5 = P[K.M3], P[K.M4], P[K.M5]
+    i3, i4, i5 = P[K.I3], P[K.I4], P[K.I5]
+    gx, gy = pts[0, 0], pts[0, 1]
+    o3x, o3y = pts[1, 0], pts[1, 1]
+    o4x, o4y = pts[2, 0], pts[2, 1]
+    # CoGs relative to the pivots
+    a3x, a3y = pts[4, 0] - gx, pts[4, 1] - gy                   # base, about G
+    a4x, a4y = pts[5, 0] - gx, pts[5, 1] - gy                   # boom, about G
+    b4x, b4y = pts[5, 0] - o3x, pts[5, 1] - o3y                 # boom, about O3
+    a5x, a5y = pts[6, 0] - gx, pts[6, 1] - gy                   # stick, about G
+    b5x, b5y = pts[6, 0] - o3x, pts[6, 1] - o3y                 # stick, about O3
+    c5x, c5y = pts[6, 0] - o4x, pts[6, 1] - o4y                 # stick, about O4
+    mt = m3 + m4 + m5
+    M[0, 0] = mt
+    M[1, 1] = mt
+    M[0, 1] = 0.0
+    M[0, 2] = -(m3 * a3y + m4 * a4y + m5 * a5y)
+    M[1, 2] = m3 * a3x + m4 * a4x + m5 * a5x
+    M[0, 3] = -(m4 * b4y + m5 * b5y)
+    M[1, 3] = m4 * b4x + m5 * b5x
+    M[0, 4] = -m5 * c5y
+    M[1, 4] = m5 * c5x
+    M[2, 2] = (m3 * (a3x * a3x + a3y * a3y) + m4 * (a4x * a4x + a4y * a4y)
+               + m5 * (a5x * a5x + a5y * a5y) + i3 + i4 + i5)
+    M[2, 3] = m4 * (a4x * b4x + a4y * b4y) + m5 * (a5x * b5x + a5y * b5y) + i4 + i5
+    M[2, 4] = m5 * (a5x * c5x + a5y * c5y) + i5
+    M[3, 3] = m4 * (b4x * b4x + b4y * b4y) + m5 * (b5x * b5x + b5y * b5y) + i4 + i5
+    M[3, 4] = m5 * (b5x * c5x + b5y * c5y) + i5
+    M[4, 4] = m5 * (c5x * c5x + c5y * c5y) + i5
     for i in range(5):
         for j in range(i):
             M[i, j] = M[j, i]
+    # velocity-product accelerations of the CoGs: -sum_k w_k^2 (segment of body k)
+    s3x, s3y = o3x - gx, o3y - gy  # G -> O3 (base)
+    s4x, s4y = o4x - o3x, o4y - o3y  # O3 -> O4 (boom)
+    ax3 = -w3 * w3 * a3x
+    ay3 = -w3 * w3 * a3y
+    ax4 = -w3 * w3 * s3x - w4 * w4 * b4x
+    ay4 = -w3 * w3 * s3y - w4 * w4 * b4y
+    ax5 = -w3 * w3 * s3x - w4 * w4 * s4x - w5 * w5 * c5x
+    ay5 = -w3 * w3 * s3y - w4 * w4 * s4y - w5 * w5 * c5y
+    fx3, fy3 = m3 * ax3, m3 * ay3
+    fx4, fy4 = m4 * ax4, m4 * ay4
+    fx5, fy5 = m5 * ax5, m5 * ay5
+    C[0] = fx3 + fx4 + fx5
+    C[1] = fy3 + fy4 + fy5
+    C[2] = (-a3y * fx3 + a3x * fy3) + (-a4y * fx4 + a4x * fy4) + (-a5y * fx5 + a5x * fy5)
+    C[3] = (-b4y * fx4 + b4x * fy4) + (-b5y * fx5 + b5x * fy5)
+    C[4] = -c5y * fx5 + c5x * fy5
+    G[0] = 0.0
+    G[1] = g * mt
+    G[2] = g * (m3 * a3x + m4 * a4x + m5 * a5x)
+    G[3] = g * (m4 * b4x + m5 * b5x)
+    G[4] = g * m5 * c5x
 
 
 @njit(cache=True, error_model='numpy')

@@ -54,6 +54,22 @@ class WhatIf:
     status: str
 
 
+def warm_up(machine: Machine) -> float:
+    """Compile (or load from numba's cache) every kernel a monitor uses; returns seconds.
+
+    Nodes call this at start-up so the first prediction cycle does not overrun."""
+    import time
+
+    from .equilibrium import rest_state
+
+    t0 = time.perf_counter()
+    pr = Predictor(machine, horizon=0.02, dt=2e-3, sample_dt=0.01)
+    x = rest_state(machine, 0.9, -2.4)
+    pr.predict(x, np.zeros(2))
+    pr.what_if(x, np.array([0.1, 0.1]), [(0, 1, 0.5), (1, 1, 0.5)])
+    return time.perf_counter() - t0
+
+
 class Predictor:
     """Fixed-horizon rollouts of ``machine`` at step ``dt`` (s), samples every ``sample_dt``."""
 
@@ -104,17 +120,24 @@ class Predictor:
         ``direction``, multiplied by ``scale``; all rolled out over the horizon in one batch."""
         x0 = np.ascontiguousarray(x0, dtype=float)
         u = np.clip(np.asarray(u, float), -1, 1)
-        uvs = np.empty((len(variants), 1, 2))
-        for b, (act, direction, scale) in enumerate(variants):
+        # a variant whose direction is not the commanded one leaves the command as it is:
+        # roll out each distinct command once
+        commands: list[tuple[float, float]] = []
+        index = []
+        for act, direction, scale in variants:
             uu = u.copy()
             if np.sign(uu[act]) == direction:
                 uu[act] *= scale
-            uvs[b, 0] = uu
-        out = np.empty((len(variants), IN.N_SUMMARY))
+            key = (float(uu[0]), float(uu[1]))
+            if key not in commands:
+                commands.append(key)
+            index.append(commands.index(key))
+        uvs = np.array(commands, dtype=float).reshape(len(commands), 1, 2)
+        out = np.empty((len(commands), IN.N_SUMMARY))
         IN.rollout_batch(x0, 0.0, self._ut, uvs, self.dt, self.n_steps, self.machine.P, out)
         res = []
         for b, (act, direction, scale) in enumerate(variants):
-            s = out[b]
+            s = out[index[b]]
             if s[IN.S_STATUS] == IN.STATUS_DIVERGED:
                 raise ModelDivergence(float(s[IN.S_T_END]), f'what-if {b} diverged')
             res.append(WhatIf(act, direction, scale, float(s[IN.S_MIN_MARGIN]),

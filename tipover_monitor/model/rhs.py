@@ -12,6 +12,7 @@ from __future__ import annotations
 import math
 
 from numba import njit
+import numpy as np
 
 from . import ground as GR
 from . import hydraulics as HY
@@ -23,29 +24,48 @@ AUX_HB = GR.N_GA
 AUX_HS = AUX_HB + HY.N_HY
 AUX_QDD = AUX_HS + HY.N_HY
 N_AUX = AUX_QDD + 5
-WORK_SHAPE = (31, 5)  # scratch rows: pts 0-6, J 7-9, M 10-14, Ms 15-19, L 20-24, vectors 25-30
+N_WORK = 7  # scratch blocks, see make_work()
+
+
+def make_work() -> tuple:
+    """Scratch for :func:`rhs`: a tuple of separate C-contiguous (7, 5) arrays (numba compiles
+    those to far faster code than views into one big array): 0 points, 1 Jacobian, 2 M,
+    3 reduced M, 4 Cholesky factor, 5 vectors C/G/b/y/bs/xs, 6 q/qd copies."""
+    return make_work_nb()
+
+
+@njit(cache=True)
+def make_work_nb():
+    """:func:`make_work` for compiled callers."""
+    return (np.zeros((7, 5)), np.zeros((7, 5)), np.zeros((7, 5)), np.zeros((7, 5)),
+            np.zeros((7, 5)), np.zeros((7, 5)), np.zeros((7, 5)))
 
 
 @njit(cache=True, error_model='numpy')
 def rhs(x, u, P, xd, jd, aux, W):
     """State derivative ``xd`` (18,), diagonal stiff Jacobian ``jd`` (18,), outputs ``aux``.
 
-    ``u`` = (u_boom, u_stick), clipped to [-1, 1]; ``W`` is scratch of ``WORK_SHAPE`` (no
+    ``u`` = (u_boom, u_stick), clipped to [-1, 1]; ``W`` is scratch from :func:`make_work` (no
     allocation in the hot path). Returns False if M is not positive definite or qdd not finite.
     """
-    q = x[0:5]
-    qd = x[5:10]
-    pts = W[0:7, 0:2]
-    J = W[7:10]
-    M = W[10:15]
-    Ms = W[15:20]
-    L = W[20:25]
-    C = W[25]
-    G = W[26]
-    b = W[27]
-    y = W[28]
-    bs = W[29]
-    xs = W[30]
+    pts = W[0]
+    J = W[1]
+    M = W[2]
+    Ms = W[3]
+    L = W[4]
+    V = W[5]
+    C = V[0]
+    G = V[1]
+    b = V[2]
+    y = V[3]
+    bs = V[4]
+    xs = V[5]
+    Q = W[6]
+    q = Q[0]
+    qd = Q[1]
+    for i in range(5):
+        q[i] = x[i]
+        qd[i] = x[5 + i]
     mcg(q, qd, P, pts, J, M, C, G)
     g_out = aux[AUX_G:AUX_G + GR.N_GA]
     GR.ground_forces(q, qd, x[10], x[11], P, g_out)

@@ -22,7 +22,7 @@ from . import hydraulics as HY
 from . import integrator as IN
 from .errors import ModelDivergence
 from .machine import Machine
-from .rhs import AUX_G, AUX_HB, AUX_HS, AUX_QDD, N_AUX, WORK_SHAPE, rhs
+from .rhs import AUX_G, AUX_HB, AUX_HS, AUX_QDD, N_AUX, make_work, rhs
 from .stability import MEASURE_NAMES, N_MEAS, measures_series
 from .state import N_X
 from .valve_profile import ValveProfile
@@ -178,7 +178,7 @@ def _simulate_reference(machine: Machine, x0: np.ndarray, profile: ValveProfile,
     xd = np.empty(N_X)
     jd = np.empty(N_X)
     aux = np.empty(N_AUX)
-    W = np.empty(WORK_SHAPE)
+    W = make_work()
 
     def f(t: float, x: np.ndarray) -> np.ndarray:
         IN.command_at(t, ut, uv, u)
