@@ -72,6 +72,9 @@ FIELDS = {
         'status',
         'status_detail',
         'state_stamp',
+        'command_stamp',
+        'command_boom',
+        'command_stick',
         'horizon',
         'sample_period',
         'payload_estimate',
@@ -104,6 +107,7 @@ FIELDS = {
         'edge',
         'payload_estimate',
         'reason',
+        'command_stamp',
     ],
     'CommandLimits': [
         'header',

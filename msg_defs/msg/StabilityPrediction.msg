@@ -20,6 +20,11 @@ string status_detail
 
 # Stamp of the measurement the rollout started from.
 builtin_interfaces/Time state_stamp
+# Header stamp of the valve command the rollout held (zero if none received yet).
+builtin_interfaces/Time command_stamp
+# Valve command held in the nominal rollout (normalized [-1, 1]; zero after a command timeout).
+float64 command_boom
+float64 command_stick
 # Prediction horizon (s).
 float64 horizon
 # Sample period of the arrays below (s).

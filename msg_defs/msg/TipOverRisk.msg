@@ -35,3 +35,5 @@ uint8 edge
 float64 payload_estimate
 # Human-readable reason for the level.
 string reason
+# Header stamp of the valve command behind the prediction this risk was derived from.
+builtin_interfaces/Time command_stamp

@@ -1,0 +1,198 @@
+# SPDX-License-Identifier: Apache-2.0
+"""Topic-based tests: real nodes as subprocesses over DDS (loopback, session domain id)."""
+
+from __future__ import annotations
+
+import math
+import os
+import signal
+import sys
+import time
+
+from nav_msgs.msg import Odometry
+import pytest
+from rosprobe import Probe
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+from tipover_msgs.msg import (
+    CommandLimits,
+    HydraulicState,
+    StabilityPrediction,
+    TipOverRisk,
+    ValveCommand,
+)
+
+from tipover_monitor.conversions import GT
+from tipover_monitor.model.scenario import load_scenario
+
+PY = sys.executable
+STALE_LEVELS = (TipOverRisk.LEVEL_STALE, TipOverRisk.LEVEL_UNKNOWN)
+# With the limiter the rear edge may leave the ground briefly, by at most this (m); the
+# machine must never overturn.
+TOLERATED_LIFT_WITH_LIMITER = 0.15
+
+
+def node(launch, name, *params, env=None):
+    cmd = [PY, '-m', f'tipover_monitor.nodes.{name}', '--ros-args']
+    for p in params:
+        cmd += ['-p', p]
+    return launch(cmd, name=name, env=env)
+
+
+@pytest.fixture
+def probe():
+    p = Probe()
+    p.record('sim/ground_truth', Float64MultiArray)
+    p.record('tipover/risk', TipOverRisk, 'latched')
+    p.record('tipover/command_limits', CommandLimits, 'latched')
+    p.record('tipover/prediction', StabilityPrediction, 'command')
+    yield p
+    p.close()
+
+
+def start_monitor(launch, probe, scenario='pick_and_place', limiter=False):
+    procs = {
+        'simulator': node(launch, 'simulator', f'scenario:={scenario}'),
+        'predictor': node(launch, 'predictor'),
+        'warning': node(launch, 'warning'),
+    }
+    if limiter:
+        procs['limiter'] = node(launch, 'limiter')
+    ok = probe.wait_for(lambda: any(m.level not in STALE_LEVELS
+                                    for _, m in probe.msgs['tipover/risk']), 30.0)
+    assert ok, 'monitor did not come up with a valid risk within 30 s'
+    return procs
+
+
+def play(launch, probe, scenario, limiter=False):
+    s = load_scenario(scenario)
+    topic = 'operator/valve_cmd' if limiter else 'valve_cmd'
+    t_start = time.monotonic()
+    player = node(launch, 'scenario_player', f'scenario:={scenario}', f'topic:={topic}',
+                  'tail:=1.5')
+    probe.wait_for(lambda: player.poll() is not None, s.duration + 20.0)
+    assert player.poll() == 0, 'scenario player did not finish'
+    return t_start
+
+
+def lift_series(probe):
+    return [(t, m.data[GT['lift_rear']], m.data[GT['status']])
+            for t, m in probe.msgs['sim/ground_truth']]
+
+
+def test_state_topics_arrive_at_rate(launch_process, probe):
+    probe.record('joint_states', JointState)
+    probe.record('base_odom', Odometry)
+    probe.record('hydraulic_state', HydraulicState)
+    start_monitor(launch_process, probe)
+    counts0 = {k: len(v) for k, v in probe.msgs.items()}
+    probe.spin_for(3.0)
+    rates = {k: (len(v) - counts0[k]) / 3.0 for k, v in probe.msgs.items()}
+    for topic in ('joint_states', 'base_odom', 'hydraulic_state', 'sim/ground_truth'):
+        assert rates[topic] >= 90.0, rates
+    assert rates['tipover/prediction'] >= 20.0, rates
+    assert rates['tipover/risk'] >= 18.0, rates
+    _, js = probe.msgs['joint_states'][-1]
+    assert list(js.name) == ['boom', 'stick']
+    _, od = probe.msgs['base_odom'][-1]
+    assert od.header.frame_id == 'odom' and od.child_frame_id == 'base_link'
+
+
+def test_pick_and_place_risk_rises_and_falls(launch_process, probe):
+    start_monitor(launch_process, probe, 'pick_and_place')
+    t0 = play(launch_process, probe, 'pick_and_place')
+    probe.spin_for(1.5)
+    levels = [m.level for t, m in probe.msgs['tipover/risk'] if t >= t0
+              and m.level not in STALE_LEVELS]
+    peak = max(levels)
+    assert peak >= TipOverRisk.LEVEL_CAUTION, 'risk never rose'
+    assert levels[-1] < peak, f'risk did not fall back (peak {peak}, end {levels[-1]})'
+    assert all(st == 0 for _, _, st in lift_series(probe)), 'machine overturned'
+
+
+def test_aggressive_warning_before_lift_off(launch_process, probe):
+    start_monitor(launch_process, probe, 'aggressive')
+    t0 = play(launch_process, probe, 'aggressive')
+    lifts = [t for t, lift, _ in lift_series(probe) if t >= t0 and lift > 0.0]
+    assert lifts, 'aggressive scenario did not lift the rear edge'
+    t_lift = lifts[0]
+    warn = [t for t, m in probe.msgs['tipover/risk'] if t >= t0
+            and TipOverRisk.LEVEL_WARNING <= m.level <= TipOverRisk.LEVEL_TIPPING]
+    assert warn, 'no WARNING'
+    lead = t_lift - warn[0]
+    print(f'warning lead time before rear lift-off: {lead:.2f} s')
+    assert lead >= 1.0, f'WARNING only {lead:.2f} s before lift-off'
+
+
+def test_limiter_keeps_machine_upright(launch_process, probe):
+    start_monitor(launch_process, probe, 'aggressive', limiter=True)
+    probe.spin_for(2.5)  # fail-safe limits of the start-up relax
+    t0 = play(launch_process, probe, 'aggressive', limiter=True)
+    series = [(lift, st) for t, lift, st in lift_series(probe) if t >= t0]
+    assert all(st == 0 for _, st in series), 'machine overturned with the limiter'
+    max_lift = max(lift for lift, _ in series)
+    print(f'max rear lift with limiter: {max_lift:.3f} m')
+    assert max_lift <= TOLERATED_LIFT_WITH_LIMITER
+    assert any(m.boom_min > -1.0 or m.stick_max < 1.0
+               for t, m in probe.msgs['tipover/command_limits'] if t >= t0)
+
+
+def test_command_timeout_centres_spool(launch_process, probe):
+    start_monitor(launch_process, probe)
+    pub = probe.publisher('valve_cmd', ValveCommand)
+    end = time.monotonic() + 1.0
+    while time.monotonic() < end:
+        pub.publish(ValveCommand(boom=0.5, stick=0.0, swing=0.0))
+        probe.spin_for(0.02)
+    gt = probe.msgs['sim/ground_truth']
+    assert gt[-1][1].data[GT['spool_boom']] > 0.3
+    t_stop = time.monotonic()
+    probe.spin_for(1.0)
+    after = [(t, m.data) for t, m in gt if t > t_stop]
+    u_zero = [t for t, d in after if d[GT['u_boom']] == 0.0]
+    assert u_zero and u_zero[0] - t_stop <= 0.25 + 0.1
+    assert abs(after[-1][1][GT['spool_boom']]) < 0.02
+
+
+def test_bad_valve_commands_rejected(launch_process, probe):
+    procs = start_monitor(launch_process, probe)
+    pub = probe.publisher('valve_cmd', ValveCommand)
+    probe.spin_for(0.5)
+    before = probe.msgs['sim/ground_truth'][-1][1].data
+    for bad in (dict(boom=math.nan, stick=0.0, swing=0.0), dict(boom=1.5, stick=0.0, swing=0.0),
+                dict(boom=0.0, stick=-2.0, swing=0.0), dict(boom=0.0, stick=0.0, swing=0.3)):
+        pub.publish(ValveCommand(**bad))
+        probe.spin_for(0.2)
+    after = probe.msgs['sim/ground_truth'][-1][1].data
+    assert after[GT['status']] == 0.0
+    assert after[GT['u_boom']] == 0.0 and after[GT['u_stick']] == 0.0
+    assert abs(after[GT['skid']] - before[GT['skid']]) < 1e-3
+    assert all(math.isfinite(v) for v in after)
+    log = launch_process.log_of(procs['simulator'])
+    assert log.count('rejected valve command') >= 4, log
+
+
+def test_measurements_stop_goes_stale(launch_process, probe):
+    procs = start_monitor(launch_process, probe)
+    probe.spin_for(0.5)
+    os.killpg(procs['simulator'].pid, signal.SIGKILL)
+    t_kill = time.monotonic()
+    probe.wait_for(lambda: probe.msgs['tipover/risk'][-1][1].level in STALE_LEVELS, 2.0)
+    last_meas = probe.msgs['sim/ground_truth'][-1][0]
+    stale = [t for t, m in probe.msgs['tipover/risk'] if t > t_kill and m.level in STALE_LEVELS]
+    assert stale, 'warning never went STALE'
+    assert stale[0] - last_meas <= 0.5, f'STALE after {stale[0] - last_meas:.2f} s'
+    assert probe.msgs['tipover/risk'][-1][1].level == TipOverRisk.LEVEL_STALE
+    lim = probe.msgs['tipover/command_limits'][-1][1]
+    assert lim.boom_max < 1.0 and lim.boom_min > -1.0
+
+
+def test_predictor_killed_goes_stale(launch_process, probe):
+    procs = start_monitor(launch_process, probe)
+    probe.spin_for(0.5)
+    os.killpg(procs['predictor'].pid, signal.SIGKILL)
+    t_kill = time.monotonic()
+    probe.spin_for(1.0)
+    after = [m for t, m in probe.msgs['tipover/risk'] if t > t_kill + 0.5]
+    assert after and all(m.level in STALE_LEVELS for m in after)
+    assert all(m.level != TipOverRisk.LEVEL_SAFE for m in after)

@@ -1,0 +1,132 @@
+# SPDX-License-Identifier: Apache-2.0
+"""ROS-free monitor logic: risk hysteresis/hold, directional limits, conversions, estimator."""
+
+import math
+from types import SimpleNamespace as NS  # noqa: N814
+
+import numpy as np
+import pytest
+
+from tipover_monitor import conversions as CV
+from tipover_monitor.monitor import limits as LM
+from tipover_monitor.monitor import risk as RK
+
+NAN = math.nan
+
+
+def summ(margin_now=0.8, min_margin=0.8, t=NAN, over=False):
+    return RK.PredictionSummary(margin_now, min_margin, t, over)
+
+
+def test_risk_levels_rise_at_once_and_fall_after_hold():
+    tr = RK.RiskTracker(RK.RiskConfig(hold_time=0.5))
+    assert tr.level == RK.UNKNOWN
+    assert tr.update(summ(), 0.0) == RK.SAFE
+    assert tr.update(summ(min_margin=0.3), 0.1) == RK.CAUTION
+    assert tr.update(summ(min_margin=0.1, t=2.0), 0.2) == RK.WARNING
+    assert tr.update(summ(min_margin=0.0, t=0.5), 0.3) == RK.DANGER
+    # safe again, but held
+    assert tr.update(summ(), 0.5) == RK.DANGER
+    assert tr.update(summ(), 0.81) == RK.SAFE
+
+
+def test_risk_hysteresis_blocks_chatter():
+    tr = RK.RiskTracker(RK.RiskConfig(hold_time=0.0, caution_margin=0.35, margin_hysteresis=0.05))
+    tr.update(summ(min_margin=0.34), 0.0)
+    assert tr.level == RK.CAUTION
+    assert tr.update(summ(min_margin=0.37), 1.0) == RK.CAUTION   # inside the band
+    assert tr.update(summ(min_margin=0.41), 2.0) == RK.SAFE
+
+
+def test_risk_fail_is_never_safe():
+    tr = RK.RiskTracker(RK.RiskConfig())
+    tr.update(summ(), 0.0)
+    assert tr.fail(RK.STALE, 1.0) == RK.STALE
+    with pytest.raises(ValueError):
+        tr.fail(RK.SAFE, 1.0)
+
+
+def test_risk_config_validation():
+    with pytest.raises(ValueError):
+        RK.RiskTracker(RK.RiskConfig(warning_margin=0.5, caution_margin=0.3))
+
+
+def test_limits_cut_only_worsening_directions():
+    cfg = LM.LimitConfig(safe_margin=0.15)
+    variants = [LM.Variant(0, -1, 0.5, 0.3, NAN), LM.Variant(0, -1, 0.0, 0.5, NAN),
+                LM.Variant(1, 1, 0.5, 0.0, 1.0), LM.Variant(1, 1, 0.0, 0.0, 1.0)]
+    lim, safe = LM.target_limits((-0.8, 0.6), 0.0, 1.0, variants, cfg)
+    assert not safe
+    assert lim.lo[0] == pytest.approx(-0.4)       # boom down capped at half
+    assert lim.hi[0] == 1.0                        # boom up stays free
+    assert lim.hi[1] == 1.0 and lim.lo[1] == -1.0  # stick does not help: left free
+    assert 'boom' in lim.reasons[0]
+
+
+def test_limits_safe_nominal_is_free_and_tracker_relaxes():
+    cfg = LM.LimitConfig(relax_rate=0.5)
+    tr = LM.LimitTracker(cfg)
+    tight = LM.Limits([-0.2, -1.0], [1.0, 1.0], ['x', ''])
+    tr.update(tight, False, 0.0)
+    free, safe = LM.target_limits((0.0, 0.0), 0.8, NAN, [], cfg)
+    assert safe
+    cur = tr.update(free, safe, 1.0)
+    assert cur.lo[0] == pytest.approx(-0.7)
+    cur = tr.update(free, safe, 3.0)
+    assert cur.lo[0] == -1.0 and cur.reasons[0] == ''
+    fs = tr.fail_safe(4.0, 'stale')
+    assert fs.clip((1.0, -1.0)) == (cfg.fail_safe_limit, -cfg.fail_safe_limit)
+
+
+def _odom():
+    v3 = lambda: NS(x=0.0, y=0.0, z=0.0)  # noqa: E731
+    return NS(pose=NS(pose=NS(position=v3(), orientation=NS(x=0.0, y=0.0, z=0.0, w=1.0))),
+              twist=NS(twist=NS(linear=v3(), angular=v3())))
+
+
+def test_odometry_round_trip_and_rep103_pitch():
+    x = np.zeros(18)
+    x[:3] = (0.07, 0.97, 0.05)        # q3 > 0 raises the front edge
+    x[5:8] = (0.3, -0.1, 0.2)
+    od = CV.fill_odometry(_odom(), x)
+    assert od.pose.pose.position.x == pytest.approx(0.07)
+    assert od.pose.pose.position.z == pytest.approx(0.97)
+    pitch = CV.pitch_from_quaternion(od.pose.pose.orientation.x, od.pose.pose.orientation.y,
+                                     od.pose.pose.orientation.z, od.pose.pose.orientation.w)
+    assert pitch == pytest.approx(-0.05)   # front up = nose up = negative ROS pitch
+    q, qd = CV.base_from_msg(od)
+    np.testing.assert_allclose(q, x[:3], atol=1e-12)
+    np.testing.assert_allclose(qd, x[5:8], atol=1e-12)
+
+
+def test_valve_command_validation():
+    tol = 1e-6
+    assert CV.validate_valve_command(0.5, -1.0, 0.0, tol) is None
+    assert 'finite' in CV.validate_valve_command(math.nan, 0.0, 0.0, tol)
+    assert 'outside' in CV.validate_valve_command(0.0, 1.01, 0.0, tol)
+    assert 'swing' in CV.validate_valve_command(0.0, 0.0, 0.1, tol)
+
+
+def test_stamp_round_trip():
+    st = CV.seconds_to_stamp(12.25, NS(sec=0, nanosec=0))
+    assert (st.sec, st.nanosec) == (12, 250_000_000)
+    assert CV.stamp_to_seconds(st) == pytest.approx(12.25)
+
+
+def test_estimator_fuses_and_tracks_staleness():
+    from tipover_monitor.model import load_machine
+    from tipover_monitor.model.equilibrium import rest_state
+    from tipover_monitor.monitor.estimator import StateEstimator
+
+    m = load_machine(payload=3000.0)
+    x = rest_state(m, 0.9, -2.4)
+    est = StateEstimator(m, 3000.0)
+    assert est.x is None and est.age(0.0) == math.inf
+    for k in range(3):
+        t = 0.01 * k
+        assert not est.add('joints', t, t, x[3:5], x[8:10])
+        assert not est.add('base', t, t, x[0:3], x[5:8])
+        assert est.add('hydraulics', t, t, x[12:14], x[14:18])
+    np.testing.assert_allclose(est.x[:10], x[:10])
+    assert est.stale_streams(0.02 + 0.1, 0.2) == []
+    assert est.stale_streams(0.02 + 0.3, 0.2) == ['joints', 'base', 'hydraulics']

@@ -1,0 +1,264 @@
+# SPDX-License-Identifier: Apache-2.0
+"""Demo: the monitor over DDS on three runs (pick-and-place; aggressive without and with the
+limiter). Nodes run as separate processes; this process plays the observer: live status line,
+summary table, an MCAP bag and a PNG report in the output folder it prints.
+
+    python -m tipover_monitor.demo [--out DIR]      (scripts/demo runs it)
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import datetime as dt
+import math
+import os
+from pathlib import Path
+import signal
+import subprocess
+import sys
+import time
+
+from tipover_monitor import ros_env
+
+ros_env.ensure_localhost()
+
+STALE = (254, 255)
+TOPICS_SENSOR = ('joint_states', 'base_odom', 'hydraulic_state', 'sim/ground_truth')
+TOPICS_OTHER = ('valve_cmd', 'tipover/risk', 'tipover/command_limits', 'tipover/prediction')
+
+
+def _start(cmd: list[str], log: Path) -> subprocess.Popen[bytes]:
+    env = ros_env.child_env(int(os.environ.get('ROS_DOMAIN_ID', '0')))
+    with open(log, 'ab') as fh:
+        return subprocess.Popen(cmd, env=env, stdout=fh, stderr=subprocess.STDOUT,
+                                start_new_session=True)
+
+
+def _stop(procs: list[subprocess.Popen[bytes]]) -> None:
+    for p in procs:
+        if p.poll() is None:
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(p.pid, signal.SIGINT)
+    for p in procs:
+        try:
+            p.wait(timeout=5.0)
+        except subprocess.TimeoutExpired:
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(p.pid, signal.SIGKILL)
+            p.wait()
+
+
+def _node(name: str, *params: str) -> list[str]:
+    cmd = [sys.executable, '-m', f'tipover_monitor.nodes.{name}', '--ros-args']
+    for p in params:
+        cmd += ['-p', p]
+    return cmd
+
+
+def main(argv: list[str] | None = None) -> int:  # noqa: C901
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--out', type=Path, default=None, help='output folder')
+    args = ap.parse_args(argv)
+    out = args.out or Path('out') / f'demo-{dt.datetime.now():%Y%m%d-%H%M%S}'
+    out.mkdir(parents=True, exist_ok=True)
+
+    from nav_msgs.msg import Odometry  # noqa: I001
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.serialization import serialize_message
+    from sensor_msgs.msg import JointState
+    from std_msgs.msg import Float64MultiArray
+    from tipover_msgs.msg import (
+        CommandLimits,
+        HydraulicState,
+        StabilityPrediction,
+        TipOverRisk,
+        ValveCommand,
+    )
+
+    from tipover_monitor.conversions import GT
+    from tipover_monitor.model.scenario import load_scenario
+    from tipover_monitor.nodes._common import command_qos, latched_qos, sensor_qos
+
+    types = {'joint_states': JointState, 'base_odom': Odometry,
+             'hydraulic_state': HydraulicState, 'sim/ground_truth': Float64MultiArray,
+             'valve_cmd': ValveCommand, 'tipover/risk': TipOverRisk,
+             'tipover/command_limits': CommandLimits, 'tipover/prediction': StabilityPrediction}
+    rclpy.init()
+    node = rclpy.create_node('demo_observer')
+    ex = SingleThreadedExecutor()
+    ex.add_node(node)
+    rec: list[tuple[str, int, object]] = []   # (topic, ns, msg), all runs
+    runs = [('pick_and_place', False), ('aggressive', False), ('aggressive', True)]
+    results = []
+    cur: dict[str, list] = {}
+
+    def cb(topic):
+        def f(m):
+            t = time.monotonic()
+            cur.setdefault(topic, []).append((t, m))
+            rec.append((f'/{run_label}/{topic}', time.time_ns(), m))
+        return f
+
+    run_label = ''
+    for topic, ty in types.items():
+        q = sensor_qos() if topic in TOPICS_SENSOR else (
+            latched_qos() if topic.startswith('tipover/c') or topic == 'tipover/risk'
+            else command_qos())
+        node.create_subscription(ty, topic, cb(topic), q)
+
+    t_demo = time.monotonic()
+    logs = out / 'logs'
+    logs.mkdir(exist_ok=True)
+    try:
+        for scen_name, limiter in runs:
+            scen = load_scenario(scen_name)
+            run_label = f'{scen_name}{"_limited" if limiter else ""}'
+            cur.clear()
+            procs = [_start(_node('simulator', f'scenario:={scen_name}'), logs / 'simulator.log'),
+                     _start(_node('predictor'), logs / 'predictor.log'),
+                     _start(_node('warning'), logs / 'warning.log')]
+            if limiter:
+                procs.append(_start(_node('limiter'), logs / 'limiter.log'))
+            try:
+                end = time.monotonic() + 30
+                while time.monotonic() < end and not any(
+                        m.level not in STALE for _, m in cur.get('tipover/risk', [])):
+                    ex.spin_once(timeout_sec=0.05)
+                settle = time.monotonic() + (2.5 if limiter else 0.5)
+                while time.monotonic() < settle:
+                    ex.spin_once(timeout_sec=0.05)
+                topic = 'operator/valve_cmd' if limiter else 'valve_cmd'
+                t0 = time.monotonic()
+                player = _start(_node('scenario_player', f'scenario:={scen_name}',
+                                      f'topic:={topic}', 'tail:=1.5'), logs / 'player.log')
+                procs.append(player)
+                last_print = 0.0
+                while player.poll() is None and time.monotonic() - t0 < scen.duration + 20:
+                    ex.spin_once(timeout_sec=0.02)
+                    if time.monotonic() - last_print > 0.2:
+                        last_print = time.monotonic()
+                        r = cur.get('tipover/risk', [(0, None)])[-1][1]
+                        g = cur.get('sim/ground_truth', [(0, None)])[-1][1]
+                        if r is not None and g is not None:
+                            print(f'\r{run_label:24s} t={time.monotonic() - t0:5.1f} s  '
+                                  f'{r.level_name:8s} margin {r.min_margin_predicted:4.2f}  '
+                                  f'rear lift {1e3 * g.data[GT["lift_rear"]]:+7.1f} mm  ',
+                                  end='', flush=True)
+                print()
+            finally:
+                _stop(procs)
+            results.append(_summarise(run_label, scen, cur, t0, GT))
+    finally:
+        ex.remove_node(node)
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+    base = next((r for r in results if r['run'] == 'aggressive'), None)
+    lim = next((r for r in results if r['run'] == 'aggressive_limited'), None)
+    if base and lim:
+        lim['task_cost'] = lim['reach_time'] - base['reach_time'] if math.isfinite(
+            lim['reach_time']) and math.isfinite(base['reach_time']) else math.nan
+    _table(results)
+    bag = _write_bag(out / 'bag', rec, types, serialize_message)
+    png = _plot(out / 'report.png', results)
+    print(f'\nbag: {bag}\nreport: {png}\noutput folder: {out}  '
+          f'({time.monotonic() - t_demo:.0f} s)')
+    return 0
+
+
+def _summarise(label, scen, cur, t0, GT):
+    gt = [(t - t0, m.data) for t, m in cur.get('sim/ground_truth', []) if t >= t0]
+    risk = [(t - t0, m) for t, m in cur.get('tipover/risk', []) if t >= t0]
+    lifts = [t for t, d in gt if d[GT['lift_rear']] > 0]
+    warn = [t for t, m in risk if 2 <= m.level <= 4]
+    margins = [m.min_margin_predicted for _, m in risk if math.isfinite(m.min_margin_predicted)]
+    # task progress: time the boom first got within 0.02 rad of its lowest angle... use skid
+    # free proxy: time the commanded motion ended (player) is fixed; use the first time the
+    # stick spool closes after the last segment as the task end.
+    spool_active = [t for t, d in gt if abs(d[GT['spool_boom']]) > 0.05
+                    or abs(d[GT['spool_stick']]) > 0.05]
+    return {
+        'run': label, 'scenario': scen.name,
+        'max_lift': max((d[GT['lift_rear']] for _, d in gt), default=math.nan),
+        'min_margin': min(margins, default=math.nan),
+        'first_lift': lifts[0] if lifts else math.nan,
+        'lead': (lifts[0] - warn[0]) if lifts and warn and warn[0] <= lifts[0] else math.nan,
+        'upright': all(d[GT['status']] == 0 for _, d in gt),
+        'reach_time': spool_active[-1] if spool_active else math.nan,
+        'task_cost': math.nan,
+        'gt': gt, 'risk': [(t, m.level if m.level < 250 else -1) for t, m in risk],
+    }
+
+
+def _table(results) -> None:
+    def f(v, fmt):
+        return '   -' if not isinstance(v, float) or not math.isfinite(v) else format(v, fmt)
+    print('\nrun                      max rear lift  min margin  warning lead  upright  '
+          'task time cost')
+    for r in results:
+        print(f'{r["run"]:24s} {f(r["max_lift"] * 1e3, "9.1f")} mm  {f(r["min_margin"], "9.2f")}'
+              f'  {f(r["lead"], "10.2f")} s  {"yes" if r["upright"] else "NO ":>7s}  '
+              f'{f(r["task_cost"], "+9.2f")} s')
+
+
+def _write_bag(path: Path, rec, types, serialize) -> Path:
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from rosbags.typesys import Stores, get_typestore
+    from rosbags.typesys.store import Typestore  # noqa: F401
+
+    store = get_typestore(Stores.ROS2_JAZZY)
+    msg_dir = Path(__file__).resolve().parent.parent / 'msg_defs' / 'msg'
+    if msg_dir.is_dir():
+        from rosbags.typesys import get_types_from_msg
+        add = {}
+        for f in msg_dir.glob('*.msg'):
+            add.update(get_types_from_msg(f.read_text(), f'tipover_msgs/msg/{f.stem}'))
+        store.register(add)
+    if path.exists():
+        import shutil
+        shutil.rmtree(path)
+    conns = {}
+    with Writer(path, version=9, storage_plugin=StoragePlugin.MCAP) as w:
+        for topic, ns, msg in rec:
+            if topic not in conns:
+                ty = type(msg)
+                mod = ty.__module__.split('.')[0]
+                conns[topic] = w.add_connection(topic, f'{mod}/msg/{ty.__name__}',
+                                                typestore=store)
+            w.write(conns[topic], ns, serialize(msg))
+    return path
+
+
+def _plot(path: Path, results) -> Path:
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+
+    from tipover_monitor.conversions import GT
+    fig, ax = plt.subplots(4, 1, figsize=(10, 11), sharex=True)
+    for r in results:
+        t = [x[0] for x in r['gt']]
+        ax[0].plot(t, [x[1][GT['pitch_ros']] for x in r['gt']], label=r['run'])
+        ax[1].plot(t, [1e3 * x[1][GT['lift_rear']] for x in r['gt']], label=r['run'])
+        ax[2].plot(t, [x[1][GT['fn_rear']] / 1e3 for x in r['gt']], label=f'{r["run"]} rear')
+        ax[3].step([x[0] for x in r['risk']], [x[1] for x in r['risk']], where='post',
+                   label=r['run'])
+    ax[0].set_ylabel('base pitch (rad, REP 103)')
+    ax[1].set_ylabel('rear edge lift (mm)')
+    ax[1].axhline(0, color='k', lw=0.5)
+    ax[2].set_ylabel('rear normal force (kN)')
+    ax[3].set_ylabel('risk level (0 SAFE..4 TIPPING, -1 stale)')
+    ax[3].set_xlabel('time from scenario start (s)')
+    for a in ax:
+        a.legend(fontsize=7)
+        a.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())
