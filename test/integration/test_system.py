@@ -61,6 +61,8 @@ def start_monitor(launch, probe, scenario='pick_and_place', limiter=False):
     ok = probe.wait_for(lambda: any(m.level not in STALE_LEVELS
                                     for _, m in probe.msgs['tipover/risk']), 30.0)
     assert ok, 'monitor did not come up with a valid risk within 30 s'
+    ok = probe.wait_for(lambda: len(probe.msgs['sim/ground_truth']) > 0, 10.0)
+    assert ok, 'no sim/ground_truth from the simulator within 10 s'
     return procs
 
 

@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """scenario_player: the operator stand-in. Plays a scenario's valve profile at ``rate`` Hz on
 ``topic`` (``valve_cmd``, or ``operator/valve_cmd`` in front of the limiter), then zeros for
-``tail`` s and exits (``exit_when_done``). Time starts with the first published command."""
+``tail`` s and exits (``exit_when_done``). Time starts with the first published command, once
+the topic has a subscriber."""
 
 from __future__ import annotations
 
@@ -45,6 +46,14 @@ def make_node():
             if now - self.created < self.start_delay:
                 return
             if self.t0 is None:
+                # start the profile only once someone listens: commands published before
+                # discovery completes would be lost and the plant would play a shorter task
+                if self.pub.get_subscription_count() == 0:
+                    if now - self.created > 10.0 and not self.done:
+                        self.get_logger().warning(
+                            f'no subscriber on {self.pub.topic_name} after 10 s; waiting',
+                            throttle_duration_sec=10.0)
+                    return
                 self.t0 = now
             t = now - self.t0
             if t > self.scenario.duration + self.tail:

@@ -109,6 +109,7 @@ def make_node():  # noqa: C901 - one constructor, long but flat
             self.rejected = 0
             self.ticks = 0
             self.max_step_s = 0.0
+            self.dropped_s = 0.0
 
             self.pub_js = self.create_publisher(JointState, 'joint_states', sensor_qos())
             self.pub_odom = self.create_publisher(Odometry, 'base_odom', sensor_qos())
@@ -147,13 +148,28 @@ def make_node():  # noqa: C901 - one constructor, long but flat
 
         def tick(self) -> None:
             t_wall = time.perf_counter()
+            # steps to run: in real time, as many as keep the model on the clock (a late
+            # timer callback is caught up, up to 5 ticks; beyond that time is dropped and
+            # counted as an overrun); with publish_clock, one tick of simulated time
+            if self.publish_clock:
+                n = self.n_steps
+            else:
+                lag = (self.get_clock().now().nanoseconds * 1e-9 - self.ros_t0) - self.t_sim
+                n = int(round(lag / self.dt))
+                if n > 5 * self.n_steps:
+                    self.dropped_s += (n - 5 * self.n_steps) * self.dt
+                    self.t_sim += (n - 5 * self.n_steps) * self.dt
+                    self.overruns += 1
+                    n = 5 * self.n_steps
+                if n <= 0:
+                    return
             if self.status == self.IN.STATUS_OK:
                 if self.now_s() - self.u_rx_t > self.timeout:
                     self.uv[0] = 0.0
                 else:
                     self.uv[0] = self.u
-                self.IN.rollout(self.x, 0.0, self.ut, self.uv, self.dt, self.n_steps,
-                                self.n_steps, self.m.P, self.xs, self.auxs, self.summary)
+                self.IN.rollout(self.x, 0.0, self.ut, self.uv, self.dt, n, n, self.m.P,
+                                self.xs, self.auxs, self.summary)
                 st = int(self.summary[self.IN.S_STATUS])
                 if st == self.IN.STATUS_DIVERGED:
                     self.status = st
@@ -166,7 +182,7 @@ def make_node():  # noqa: C901 - one constructor, long but flat
                                             'simulation frozen')
                 else:
                     self.x = self.xs[-1].copy()
-            self.t_sim += 1.0 / self.rate
+            self.t_sim += n * self.dt
             if self.status == self.IN.STATUS_OK:
                 self.aux_last = self.auxs[-1].copy()
             self.publish(self.aux_last)
@@ -228,7 +244,8 @@ def make_node():  # noqa: C901 - one constructor, long but flat
             self.pub_diag.publish(diagnostic(self, 'tipover_monitor: simulator', lvl, msg, {
                 'sim_time': f'{self.t_sim:.3f}', 'ticks': self.ticks,
                 'overruns': self.overruns, 'max_step_ms': f'{self.max_step_s * 1e3:.2f}',
-                'rejected_commands': self.rejected, 'status': self.status}))
+                'rejected_commands': self.rejected, 'status': self.status,
+                'dropped_time_s': f'{self.dropped_s:.3f}'}))
 
     return Simulator()
 
