@@ -141,7 +141,7 @@ hydraulics:
     closed_length:
       value: 1.80
       unit: m
-      assumed: 'pin-to-pin retracted length; with the pins below: boom q4 in [-0.30, 0.98] rad'
+      assumed: 'pin-to-pin retracted length; with the pins below: boom q4 in [-0.30, 0.94] rad'
     pin_parent:
       value: [0.30, -1.20]
       unit: m
@@ -171,7 +171,7 @@ hydraulics:
     closed_length:
       value: 2.55
       unit: m
-      assumed: 'pin-to-pin retracted; with the pins below: stick q5 in [-2.60, -0.55] rad'
+      assumed: 'pin-to-pin retracted; with the pins below: stick q5 in [-2.67, -0.52] rad'
     pin_parent:
       value: [-2.90, 0.60]
       unit: m

@@ -5,8 +5,8 @@
 # rest, and the arm extends to a dumping position far from the base (boom lowered, stick out:
 # q4 ~ 0.31, q5 ~ -1.06 rad) with moderate, simultaneous boom-down and stick-out commands eased
 # in and out over 1 s, as an operator would. Chosen from a sweep of command levels and
-# durations (docs/validation.md) as the profile whose rear edge lifts briefly and sets down
-# again without overturning, as in the seed's Fig. 8.
+# durations (docs/validation.md) as the profile whose rear edge lifts briefly (~30 mm for ~1 s)
+# and sets down again without overturning, as in the seed's Fig. 8.
 name: pick_and_place
 description: seed pick-and-place, 5000 kg from close to the base to a far dumping position
 initial: {q4: 0.9, q5: -2.4}

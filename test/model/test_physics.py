@@ -90,11 +90,12 @@ def test_vertical_natural_frequency_and_damping_as_in_the_seed() -> None:
     assert f == pytest.approx(np.sqrt(7.0e6 / mt) / (2 * np.pi), rel=0.01)
     assert f == pytest.approx(3.5, abs=0.05)
     assert zeta == pytest.approx(0.47, abs=0.01)
-    # with 5000 kg the mode drops, but the oil columns decouple much of the payload
+    # with 5000 kg the mode drops, but the oil columns decouple much of the payload; its
+    # damping changes too (the seed: "change with the manipulator configuration and payload")
     m5 = load_machine(payload=5000.0)
     f5, zeta5 = _heave_mode(m5, rest_state(m5, 0.9, -2.4))
     assert np.sqrt(7.0e6 / m5.total_mass) / (2 * np.pi) < f5 < f
-    assert zeta5 < zeta
+    assert abs(zeta5 - zeta) > 0.01
 
 
 def _block_slide(machine, force, t_end=3.0, dt=1e-4):

@@ -6,10 +6,14 @@ numpy / scipy / numba only; nothing here imports rclpy.
 
 from __future__ import annotations
 
-from .errors import ModelDivergence
-from .machine import Machine, load_machine
-from .machine_file import MachineFileError, load_machine_params
-from .params import GROUND_MODELS, MachineParams
+from ._numba_cache import configure as _configure_numba_cache
+
+_configure_numba_cache()
+
+from .errors import ModelDivergence  # noqa: E402
+from .machine import Machine, load_machine  # noqa: E402
+from .machine_file import MachineFileError, load_machine_params  # noqa: E402
+from .params import GROUND_MODELS, MachineParams  # noqa: E402
 
 __all__ = ['GROUND_MODELS', 'Machine', 'MachineFileError', 'MachineParams', 'ModelDivergence',
            'load_machine', 'load_machine_params']

@@ -22,7 +22,7 @@ import math
 import numpy as np
 
 from . import packing as K
-from .ground import stribeck
+from .ground import friction_levers, stribeck
 from .hydraulics import V_COULOMB, cylinder_length
 from .machine import Machine
 from .state import N_X
@@ -40,8 +40,8 @@ class BristleObserver:
 
     def update(self, q: np.ndarray, qd: np.ndarray, dt: float) -> np.ndarray:
         P = self.P
-        s3 = math.sin(q[2])
-        v = (qd[0] + P[K.BR] * s3 * qd[2], qd[0] - P[K.BF] * s3 * qd[2])
+        lev_a, lev_b = friction_levers(q[2], P)
+        v = (qd[0] + lev_a * qd[2], qd[0] + lev_b * qd[2])
         for i in range(2):
             vi = v[i]
             if vi == 0.0 or dt <= 0.0:

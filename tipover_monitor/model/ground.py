@@ -2,10 +2,17 @@
 """Ground contact: Kelvin-Voigt suspension with unilateral contact + LuGre friction, eq. (9)-(17).
 
 Edges A (rear) and B (front) sit on the line through the pitch pivot G, at br behind and bf ahead
-of it. Heights and horizontal velocities:
+of it; the suspension springs (eq. 9-10) act vertically at the edges, with heights
 
-    h_A = q2 - br sin q3,  h_B = q2 + bf sin q3,
-    xd_A = qd1 + br sin q3 qd3,  xd_B = qd1 - bf sin q3 qd3.
+    h_A = q2 - br sin q3,  h_B = q2 + bf sin q3.
+
+The tyres touch the ground x0 (the undeformed spring length) below the edges: the contact
+patches are the points (-br, -x0) and (bf, -x0) of the base frame, whose horizontal velocities
+
+    xd_cA = qd1 + (br sin q3 + x0 cos q3) qd3,  xd_cB = qd1 + (x0 cos q3 - bf sin q3) qd3
+
+are the slip velocities of eq. (13)-(16) in the default model (the edges' own velocities,
+qd1 + br sin q3 qd3 and qd1 - bf sin q3 qd3, in the ``virtual_work_edge`` variant).
 
 Normal forces (eq. 9-10) are unilateral: zero once an edge has risen to the undeformed spring
 length x0 (the tyre leaves the ground), and clipped at zero while in contact (a wheel cannot
@@ -13,11 +20,15 @@ pull the ground). Friction (eq. 11-16) is LuGre with bristle states z_r, z_f.
 
 Generalized ground forces tau_ext (eq. 4 sign: tau = M qdd + C + G + tau_ext), selectable:
 
-* ``virtual_work`` (default): tau_ext = -(J_A^T f_A + J_B^T f_B) with the force on the machine
-  f = (-F^f, F^n) at each edge and J the edge Jacobians. Its friction lever arm on q3 is
-  +/- b sin q3, the one that makes the friction power equal F^f * xd (the LuGre slip velocity),
-  so friction only ever dissipates.
-* ``eq17``: eq. (17) as printed, friction lever arms q2 -/+ b sin q3 (the edge heights).
+* ``virtual_work`` (default): by virtual work through the Jacobians of the points where the
+  forces act: the normal forces at the edges (lever -/+ b cos q3, as eq. 17), the friction at
+  the tyre patches on the ground (lever x0 cos q3 +/- b sin q3, close to eq. 17's edge heights
+  q2 -/+ b sin q3). Friction power = F^f times the LuGre slip velocity, so friction only ever
+  dissipates.
+* ``virtual_work_edge``: the same, with the friction acting at the edge points themselves
+  (lever +/- b sin q3, no pitching moment on a level base).
+* ``eq17``: eq. (17) as printed, friction lever arms q2 -/+ b sin q3 (the edge heights), slip
+  velocities of the edges: not power-consistent.
 * ``no_skid``: the seed's ref. 2 model: q1 is held, bristles frozen, no friction state.
 """
 
@@ -45,6 +56,20 @@ def stribeck(v, P):
 
 
 @njit(cache=True, error_model='numpy')
+def friction_levers(q3, P):
+    """dX/dq3 of the points where friction acts (rear, front): the tyre patches x0 below the
+    edges (virtual_work, no_skid, eq17's slip velocity uses the edges) or the edges."""
+    s3 = math.sin(q3)
+    lev_a = P[K.BR] * s3
+    lev_b = -P[K.BF] * s3
+    if int(P[K.GROUND]) == 0:
+        c3 = math.cos(q3)
+        lev_a += P[K.X0] * c3
+        lev_b += P[K.X0] * c3
+    return lev_a, lev_b
+
+
+@njit(cache=True, error_model='numpy')
 def normal_force(h, hd, k, c, x0):
     """Unilateral Kelvin-Voigt force, eq. (9)/(10): 0 when lifted (h >= x0), never pulling."""
     if h >= x0:
@@ -62,11 +87,12 @@ def ground_forces(q, qd, z_r, z_f, P, out):
     h_b = q[1] + bf * s3
     hd_a = qd[1] - br * c3 * qd[2]
     hd_b = qd[1] + bf * c3 * qd[2]
-    v_a = qd[0] + br * s3 * qd[2]
-    v_b = qd[0] - bf * s3 * qd[2]
+    mode = int(P[K.GROUND])
+    lev_a, lev_b = friction_levers(q[2], P)
+    v_a = qd[0] + lev_a * qd[2]
+    v_b = qd[0] + lev_b * qd[2]
     fn_r = normal_force(h_a, hd_a, P[K.KR], P[K.CR], x0)
     fn_f = normal_force(h_b, hd_b, P[K.KF], P[K.CF], x0)
-    mode = int(P[K.GROUND])
     sig0, sig1, sig2 = P[K.SIG0], P[K.SIG1], P[K.SIG2]
     if mode == 2 or P[K.FRIC_ON] == 0.0:
         zd_r = 0.0
@@ -92,7 +118,7 @@ def ground_forces(q, qd, z_r, z_f, P, out):
     normal = fn_r * br * c3 - fn_f * bf * c3
     if mode == 1:  # eq. (17) as printed
         out[TAU0 + 2] = ff_r * h_a + ff_f * h_b + normal
-    else:  # virtual work through the edge Jacobians
-        out[TAU0 + 2] = ff_r * br * s3 - ff_f * bf * s3 + normal
+    else:  # virtual work through the Jacobian of the point where friction acts
+        out[TAU0 + 2] = ff_r * lev_a + ff_f * lev_b + normal
     out[TAU0 + 3] = 0.0
     out[TAU0 + 4] = 0.0

@@ -11,7 +11,8 @@ A load-sensing pump with flow sharing feeds two proportional main spools:
   stops back-flow), ``k_share = min(1, Q_pump / sum of demands)`` (flow sharing);
 * meter-out flow ``Q_out = K_out |e| sqrt_r(p_out - p_tank)`` (orifice equation);
 * port relief ``K_rel max(p - p_relief, 0)``, anti-cavitation make-up ``K_mk max(p_t - p, 0)``,
-  piston leakage ``K_leak (p_h - p_r)``;
+  piston leakage ``K_leak (p_h - p_r)``; pressures are gauge, and a chamber that reaches
+  vapour pressure (-0.09 MPa) stops falling (it cavitates instead of pulling a deeper vacuum);
 * chambers: ``dp_h/dt = beta / V_h (Q_h - A_h dy/dt)``, ``dp_r/dt = beta / V_r (Q_r + A_r dy/dt)``
   with ``V_h = V_0 + A_h y``, ``V_r = V_0 + A_r (stroke - y)``;
 * force ``F = p_h A_h - p_r A_r - b dy/dt - F_c tanh(dy/dt / v_c) + F_stop`` (end-of-stroke
@@ -34,6 +35,7 @@ from . import packing as K
 F_CYL, TAU, PD_H, PD_R, J_H, J_R, LEN, LEN_D, Q_H, Q_R = range(10)
 N_HY = 10
 V_COULOMB = 0.01  # m/s, tanh width of the seal Coulomb friction
+P_VAPOUR = -0.09e6  # Pa gauge: chamber pressures are gauge; oil cavitates near full vacuum
 
 
 @njit(cache=True, error_model='numpy')
@@ -138,6 +140,13 @@ def cylinder_rates(theta, thetad, s, p_h, p_r, k_share, P, off, out):
     out[PD_R] = beta / v_r * (q_r + a_r * yd)
     out[J_H] = beta / v_h * j_h
     out[J_R] = beta / v_r * j_r
+    # cavitation: a chamber at vapour pressure cannot be pulled lower; it stops filling instead
+    if p_h <= P_VAPOUR and out[PD_H] < 0.0:
+        out[PD_H] = 0.0
+        out[J_H] = 0.0
+    if p_r <= P_VAPOUR and out[PD_R] < 0.0:
+        out[PD_R] = 0.0
+        out[J_R] = 0.0
     f = p_h * a_h - p_r * a_r - P[off + K.BVISC] * yd - P[off + K.FCOUL] * math.tanh(yd / V_COULOMB)
     if y < 0.0:
         fs = -P[off + K.KSTOP] * y - P[off + K.CSTOP] * yd

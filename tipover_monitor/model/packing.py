@@ -23,7 +23,7 @@ M5, I5, C5X, C5Y = range(16, 20)  # stick + payload merged
 KR, KF, CR, CF = range(20, 24)
 # LuGre (seed eq. 1-3, 11-16)
 SIG0, SIG1, SIG2, VS, ALPHA, MUS, MUC = range(24, 31)
-# switches: ground model (0 virtual work, 1 eq. 17, 2 no-skid), hydraulics on, friction on
+# switches: ground model (GROUND_CODES), hydraulics on, friction on
 GROUND, HYD_ON, FRIC_ON = range(31, 34)
 # hydraulic circuit
 BETA, PT, PRELIEF, DPLS, QPUMP, KRELIEF, KMAKEUP, KLEAK, DPLAM, TAU_SPOOL, DEADBAND = \
@@ -36,7 +36,7 @@ CYL_STICK = CYL_BOOM + CYL_LEN
  KOUT) = range(CYL_LEN)
 N_P = CYL_STICK + CYL_LEN
 
-GROUND_CODES = {'virtual_work': 0, 'eq17': 1, 'no_skid': 2}
+GROUND_CODES = {'virtual_work': 0, 'eq17': 1, 'no_skid': 2, 'virtual_work_edge': 3}
 
 
 def merged_stick(p: MachineParams) -> tuple[float, float, float, float]:

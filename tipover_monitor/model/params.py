@@ -142,9 +142,10 @@ class Hydraulics:
     command_timeout: float = _f('s', 0.0, lo_open=True)
 
 
-GROUND_MODELS = ('virtual_work', 'eq17', 'no_skid')
+GROUND_MODELS = ('virtual_work', 'virtual_work_edge', 'eq17', 'no_skid')
 """Generalized ground forces: ``virtual_work`` (default: through the contact-point Jacobians,
-power-consistent with the LuGre slip velocity), ``eq17`` (the seed's eq. 17 as printed) and
+friction at the tyre patches on the ground, power-consistent with the LuGre slip velocity),
+``virtual_work_edge`` (friction at the edge points), ``eq17`` (the seed's eq. 17 as printed) and
 ``no_skid`` (the seed's ref. 2 simplified model: the base cannot skid, q1 is held)."""
 
 

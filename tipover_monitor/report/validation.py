@@ -971,9 +971,9 @@ def build_claims(modes, runs, sens, integ) -> list[tuple[str, str, str, str, str
         verdict,
         'Here the no-skid model lifts the rear edge *less* than the LuGre model, i.e. it '
         'overestimates the stability. In the no-skid model the horizontal ground reaction is '
-        'a constraint on q1 (at the pivot height, no pitch moment); with LuGre the base slides '
-        'back, which changes the load transfer only slightly (virtual work) or, with eq. 17\'s '
-        '~1 m friction lever arms, adds the friction moment about G and doubles the lift. '
+        'a constraint on q1 (at the pivot height, no pitch moment); with LuGre the friction '
+        'acts at the tyre patches on the ground, ~1 m below the pivot, and its moment about G '
+        'rocks the base (eq. 17 has the same lever arms and lifts about as much). '
         'The seed\'s no-skid result comes from its ref. 2 model, whose ground reaction we can '
         'only reconstruct.' if verdict != 'holds' else
         'The no-skid model lifts more: it predicts less stability than LuGre.'))
@@ -1028,10 +1028,12 @@ def build_claims(modes, runs, sens, integ) -> list[tuple[str, str, str, str, str
         f'{mm(nom["skid"])}, min pitch {1e3 * e17["min_pitch"]:.1f} vs '
         f'{1e3 * nom["min_pitch"]:.1f} mrad',
         'differ',
-        'eq. 17 uses the edge heights (≈ x0 = 1 m) as the friction lever arms about G, virtual '
-        'work uses ±b sin q3 (a few cm). The first is the moment of a force acting at the '
-        'ground, the second is the one consistent with eq. 13\'s slip velocity (the edge\'s). '
-        'Neither is both; see "Model issues".'))
+        'eq. 17 takes the edge heights q2 -/+ b sin q3 as the friction lever arms about G; '
+        'the default virtual-work forces act at the tyre patches, lever x0 cos q3 +/- b sin q3: '
+        'nearly the same moment, so the two agree closely; the difference is that eq. 17 pairs '
+        'its lever with the edge\'s slip velocity (eq. 13), which is not power-consistent. '
+        'Friction at the spring tops instead (ground model virtual_work_edge) about halves '
+        'the lift: the friction moment about G is what rocks the base.'))
     if integ is not None:
         rows.append((
             '(numerics) fast fixed-step integrator vs the Radau reference',
@@ -1262,15 +1264,14 @@ def model_issues(runs, sens, chart) -> list[str]:
     e17 = runs['lugre_eq17']['s']
     ratio = e17['max_lift_rear'] / nom['max_lift_rear'] if nom['max_lift_rear'] > 0 else math.nan
     out = [
-        'Friction line of action. `virtual_work` applies the tyre friction at the edge points A '
-        'and B, which lie on the line through the pivot G (≈ x0 = 1 m above the ground), so the '
-        'friction has almost no moment about G; `eq17` gives it the ≈ 1 m lever of a force at '
-        'the ground but keeps the edge\'s slip velocity (not power-consistent). The difference '
-        f'is not small: the rear lift is {ratio:.1f}x larger with eq. 17 '
-        f'({mm(e17["max_lift_rear"])} vs {mm(nom["max_lift_rear"])}). A consistent model would '
-        'put the contact point at the ground under each edge (through a strut rigid in the '
-        'base\'s frame) and use that point\'s velocity as the LuGre slip velocity — ground '
-        'lever and power consistency together. That is a model change (lead).',
+        'Friction line of action (fixed after the first version of this report). The first '
+        'default applied the tyre friction at the edge points A and B (the spring tops, on the '
+        'line through the pivot G, ≈ x0 = 1 m above the ground): almost no moment about G, and '
+        'half the rear lift of eq. 17. The default `virtual_work` now puts the contact at the '
+        'tyre patch x0 below each edge and uses that point\'s velocity as the LuGre slip '
+        'velocity: ground lever and power consistency together. It and eq. 17 now differ by '
+        f'{ratio:.2f}x in rear lift ({mm(e17["max_lift_rear"])} vs '
+        f'{mm(nom["max_lift_rear"])}); the old variant remains as `virtual_work_edge`.',
         'The no-skid model reports its horizontal constraint force in the friction slots but '
         'applies it along q1 (at the pivot height): it carries no pitch moment, so the '
         'LuGre-vs-no-skid comparison mixes "can it slide" with "where does the horizontal '
@@ -1285,11 +1286,11 @@ def model_issues(runs, sens, chart) -> list[str]:
             'command: gravity drives it, the meter-out orifice (rod side, at load pressure) '
             'sets the speed, not the pump. The head chamber then falls to '
             f'{si["p_min"] / 1e6:.2f} MPa (lowest chamber pressure of that run), below the '
-            'tank pressure: the linear make-up conductance lets it, and the model has no '
-            'cavitation floor (if its pressures are absolute, anything below 0 is unphysical). '
+            'tank pressure; the make-up valve and, at -0.09 MPa gauge, the cavitation floor '
+            '(added after the first version of this report) hold it there. '
             'That is why stick-in has the lowest dynamic capacity at small '
-            'commands in Fig. 15. Worth a cavitation floor (and, for realism, a stick '
-            'regeneration / load-holding valve) in `hydraulics.py` (lead).')
+            'commands in Fig. 15. A stick regeneration / load-holding valve, as real machines '
+            'have, would slow it (not modelled).')
     return out
 
 
