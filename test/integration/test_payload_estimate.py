@@ -1,0 +1,64 @@
+# SPDX-License-Identifier: Apache-2.0
+"""The predictor estimates the payload from the published pressures and joint states only.
+
+Three loads run at once, each monitor in its own namespace (relative topic names), on one
+domain: the simulator knows the true payload, the predictor starts from its 3000 kg prior and
+must converge to the truth while the slow-safe task moves the arm.
+"""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+from rosprobe import Probe
+from std_msgs.msg import Float64MultiArray
+from test_system import PY
+from tipover_msgs.msg import StabilityPrediction
+
+from tipover_monitor.conversions import GT
+from tipover_monitor.model.scenario import load_scenario
+
+LOADS = (0.0, 2000.0, 5000.0)
+TOLERANCE_KG = 400.0
+
+
+def _node(launch, name: str, ns: str, *params: str):
+    cmd = [PY, '-m', f'tipover_monitor.nodes.{name}', '--ros-args', '-r', f'__ns:={ns}']
+    for p in params:
+        cmd += ['-p', p]
+    return launch(cmd, name=f'{ns.strip("/")}_{name}')
+
+
+@pytest.fixture
+def probe():
+    p = Probe('payload_probe')
+    for i in range(len(LOADS)):
+        p.record(f'/load{i}/sim/ground_truth', Float64MultiArray)
+        p.record(f'/load{i}/tipover/prediction', StabilityPrediction, 'command')
+    yield p
+    p.close()
+
+
+def test_payload_estimate_converges_for_several_loads(launch_process, probe):
+    s = load_scenario('slow_safe')
+    for i, load in enumerate(LOADS):
+        ns = f'/load{i}'
+        _node(launch_process, 'simulator', ns, f'payload:={load}', f'initial_boom:={s.q4}',
+              f'initial_stick:={s.q5}')
+        _node(launch_process, 'predictor', ns, 'payload_prior:=3000.0')
+    ok = probe.wait_for(lambda: all(probe.msgs[f'/load{i}/tipover/prediction']
+                                    for i in range(len(LOADS))), 40.0)
+    assert ok, 'predictors did not come up'
+    players = [_node(launch_process, 'scenario_player', f'/load{i}', 'scenario:=slow_safe',
+                     'tail:=0.5') for i in range(len(LOADS))]
+    t0 = time.monotonic()
+    probe.wait_for(lambda: all(p.poll() is not None for p in players), s.duration + 20.0)
+    assert all(p.poll() == 0 for p in players)
+    for i, load in enumerate(LOADS):
+        gt = probe.msgs[f'/load{i}/sim/ground_truth'][-1][1].data
+        assert gt[GT['payload']] == load
+        preds = [m for t, m in probe.msgs[f'/load{i}/tipover/prediction'] if t > t0]
+        est = preds[-1].payload_estimate
+        print(f'payload: true {load:.0f} kg, estimated {est:.0f} kg')
+        assert abs(est - load) < TOLERANCE_KG, f'true {load} kg, estimated {est:.0f} kg'
