@@ -1027,7 +1027,8 @@ def build_claims(modes, runs, sens, integ) -> list[tuple[str, str, str, str, str
         f'{e17["t_first_lift"]:.3f} vs {nom["t_first_lift"]:.3f} s, skid {mm(e17["skid"])} vs '
         f'{mm(nom["skid"])}, min pitch {1e3 * e17["min_pitch"]:.1f} vs '
         f'{1e3 * nom["min_pitch"]:.1f} mrad',
-        'differ',
+        'agree closely' if abs(e17['max_lift_rear'] / nom['max_lift_rear'] - 1.0) < 0.1
+        else 'differ',
         'eq. 17 takes the edge heights q2 -/+ b sin q3 as the friction lever arms about G; '
         'the default virtual-work forces act at the tyre patches, lever x0 cos q3 +/- b sin q3: '
         'nearly the same moment, so the two agree closely; the difference is that eq. 17 pairs '
