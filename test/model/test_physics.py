@@ -14,6 +14,7 @@ import pytest
 from tipover_monitor.model import ground as GR
 from tipover_monitor.model import load_machine
 from tipover_monitor.model.equilibrium import rest_state
+from tipover_monitor.model.linearize import heave_mode
 from tipover_monitor.model.rhs import N_AUX, make_work, rhs
 from tipover_monitor.model.simulate import simulate
 from tipover_monitor.model.valve_profile import ValveProfile
@@ -57,35 +58,12 @@ def test_static_equilibrium_weight_lever_rule_and_deflection(payload, q4, q5) ->
     assert np.max(np.abs(r.q[-1] - x[:5])) < 1e-6
 
 
-def _heave_mode(machine, x0):
-    P = machine.P
-    u = np.zeros(2)
-    xd, jd, aux, W = np.empty(18), np.empty(18), np.empty(N_AUX), make_work()
-
-    def f(x):
-        rhs(np.ascontiguousarray(x), u, P, xd, jd, aux, W)
-        return xd.copy()
-
-    step = np.array([1e-6] * 10 + [1e-9] * 2 + [1e-6] * 2 + [10.0] * 4)
-    A = np.empty((18, 18))
-    for j in range(18):
-        d = np.zeros(18)
-        d[j] = step[j]
-        A[:, j] = (f(x0 + d) - f(x0 - d)) / (2 * step[j])
-    # LuGre at v = 0 is not differentiable (|v|): linearise without the bristle states
-    idx = [1, 2, 3, 4, 6, 7, 8, 9, 12, 13, 14, 15, 16, 17]
-    w, V = np.linalg.eig(A[np.ix_(idx, idx)])
-    k = max((i for i in range(len(w)) if abs(w[i].imag) > 1e-6), key=lambda i: abs(V[0, i]))
-    lam = w[k]
-    return abs(lam) / (2 * np.pi), -lam.real / abs(lam)
-
-
 def test_vertical_natural_frequency_and_damping_as_in_the_seed() -> None:
     """Seed §3: ~3.5 Hz and ~0.47 in the vertical direction. They hold for the machine without
     payload (14 518 kg on 2 x 3.5e6 N/m, 2 x 1.5e5 N s/m: sqrt(2k/m)/2pi = 3.49 Hz,
     c/sqrt(2km) = 0.47), arm tucked (q4 0.9, q5 -2.4) and held by the cylinders."""
     m = load_machine(payload=0.0)
-    f, zeta = _heave_mode(m, rest_state(m, 0.9, -2.4))
+    f, zeta = heave_mode(m, rest_state(m, 0.9, -2.4))
     mt = m.total_mass
     assert f == pytest.approx(np.sqrt(7.0e6 / mt) / (2 * np.pi), rel=0.01)
     assert f == pytest.approx(3.5, abs=0.05)
@@ -93,7 +71,7 @@ def test_vertical_natural_frequency_and_damping_as_in_the_seed() -> None:
     # with 5000 kg the mode drops, but the oil columns decouple much of the payload; its
     # damping changes too (the seed: "change with the manipulator configuration and payload")
     m5 = load_machine(payload=5000.0)
-    f5, zeta5 = _heave_mode(m5, rest_state(m5, 0.9, -2.4))
+    f5, zeta5 = heave_mode(m5, rest_state(m5, 0.9, -2.4))
     assert np.sqrt(7.0e6 / m5.total_mass) / (2 * np.pi) < f5 < f
     assert abs(zeta5 - zeta) > 0.01
 

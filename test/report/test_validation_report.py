@@ -20,7 +20,8 @@ EXPECTED_FIGURES = ('fig06_arm_motion.png', 'fig07_base_motion.png', 'fig08_edge
 CLAIM_KEYS = ('natural frequency', 'rear edge A lifts', 'front edge B does not lift',
               '75 mm', 'skids mainly', 'no-skid model', 'Reducing friction', '9 s',
               'eq. 17 as printed')
-VERDICTS = ('holds', 'partly', 'does not hold', 'not reproduced', 'differ', 'consistent')
+VERDICTS = ('holds', 'partly', 'does not hold', 'not reproduced', 'differ', 'agree closely',
+            'consistent')
 
 
 @pytest.fixture(scope='module')

@@ -40,8 +40,8 @@ from tipover_monitor.model import load_machine
 from tipover_monitor.model import packing as K
 from tipover_monitor.model.equilibrium import rest_state
 from tipover_monitor.model.hydraulics import cylinder_length
+from tipover_monitor.model.linearize import heave_mode
 from tipover_monitor.model.load_chart import HYDRAULIC_FRACTION, TIPPING_FRACTION, rated_load
-from tipover_monitor.model.rhs import N_AUX, make_work, rhs
 from tipover_monitor.model.scenario import load_scenario
 from tipover_monitor.model.simulate import simulate
 from tipover_monitor.model.valve_profile import ValveProfile
@@ -208,34 +208,6 @@ def skid_windows(r, profile: ValveProfile, t_down: float) -> tuple[float, float,
     f_start = dq[(tm >= w_start[0]) & (tm < w_start[1])].sum() / total if total > 0 else 0.0
     f_down = dq[(tm >= w_down[0]) & (tm < w_down[1])].sum() / total if total > 0 else 0.0
     return float(f_start), float(f_down), w_start[1], w_down[1]
-
-
-def heave_mode(m, x0: np.ndarray) -> tuple[float, float]:
-    """Frequency (Hz) and damping ratio of the vertical mode of the linearised full model.
-
-    Central differences of the state derivative at rest; the LuGre bristle states are left out
-    (|v| is not differentiable at v = 0); the mode is the oscillatory one with the largest
-    heave (q2) component.
-    """
-    P = m.P
-    u = np.zeros(2)
-    xd, jd, aux, W = np.empty(18), np.empty(18), np.empty(N_AUX), make_work()
-
-    def f(x):
-        rhs(np.ascontiguousarray(x), u, P, xd, jd, aux, W)
-        return xd.copy()
-
-    step = np.array([1e-6] * 10 + [1e-9] * 2 + [1e-6] * 2 + [10.0] * 4)
-    A = np.empty((18, 18))
-    for j in range(18):
-        d = np.zeros(18)
-        d[j] = step[j]
-        A[:, j] = (f(x0 + d) - f(x0 - d)) / (2 * step[j])
-    idx = [1, 2, 3, 4, 6, 7, 8, 9, 12, 13, 14, 15, 16, 17]
-    w, V = np.linalg.eig(A[np.ix_(idx, idx)])
-    k = max((i for i in range(len(w)) if abs(w[i].imag) > 1e-6), key=lambda i: abs(V[0, i]))
-    lam = w[k]
-    return float(abs(lam) / (2 * np.pi)), float(-lam.real / abs(lam))
 
 
 def fmt(v: float, nd: int = 1, unit: str = '') -> str:
