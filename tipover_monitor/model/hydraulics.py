@@ -80,6 +80,24 @@ def meter_in_demand(s, P, off):
 
 
 @njit(cache=True, error_model='numpy')
+def _spool_flows(p_in, p_out, k_in, k_out, P):
+    """Flows into the meter-in chamber and into the meter-out chamber (negative: out to
+    tank), each with its derivative with respect to that chamber's own pressure."""
+    p_t, p_rel, dp_ls, dlam = P[K.PT], P[K.PRELIEF], P[K.DPLS], P[K.DPLAM]
+    q_in = 0.0
+    j_in = 0.0
+    avail = p_rel - p_in  # the LS margin, capped by the relief; the load check stops back-flow
+    if avail > dp_ls:
+        q_in = k_in * math.sqrt(dp_ls)
+    elif avail > 0.0:
+        q_in = k_in * sqrt_r(avail, dlam)
+        j_in = -k_in * sqrt_r_prime(avail, dlam)
+    q_out = -k_out * sqrt_r(p_out - p_t, dlam)
+    j_out = -k_out * sqrt_r_prime(p_out - p_t, dlam)
+    return q_in, j_in, q_out, j_out
+
+
+@njit(cache=True, error_model='numpy')
 def cylinder_rates(theta, thetad, s, p_h, p_r, k_share, P, off, out):
     """Force, joint torque, chamber pressure rates (+ their self-derivatives) into ``out``."""
     length, dl = cylinder_length(theta, P, off)
@@ -87,7 +105,7 @@ def cylinder_rates(theta, thetad, s, p_h, p_r, k_share, P, off, out):
     yd = dl * thetad
     stroke = P[off + K.STROKE]
     a_h, a_r = P[off + K.AH], P[off + K.AR]
-    p_t, p_rel, dp_ls, dlam = P[K.PT], P[K.PRELIEF], P[K.DPLS], P[K.DPLAM]
+    p_t, p_rel, dp_ls = P[K.PT], P[K.PRELIEF], P[K.DPLS]
     e = opening(s, P, off)
     q_h = 0.0
     q_r = 0.0
@@ -97,23 +115,9 @@ def cylinder_rates(theta, thetad, s, p_h, p_r, k_share, P, off, out):
         k_in = k_share * P[off + K.QMAX] * abs(e) / math.sqrt(dp_ls)
         k_out = P[off + K.KOUT] * abs(e)
         if e > 0.0:  # P -> head, rod -> T
-            avail = p_rel - p_h
-            if avail > dp_ls:
-                q_h = k_in * math.sqrt(dp_ls)
-            elif avail > 0.0:
-                q_h = k_in * sqrt_r(avail, dlam)
-                j_h = -k_in * sqrt_r_prime(avail, dlam)
-            q_r = -k_out * sqrt_r(p_r - p_t, dlam)
-            j_r = -k_out * sqrt_r_prime(p_r - p_t, dlam)
+            q_h, j_h, q_r, j_r = _spool_flows(p_h, p_r, k_in, k_out, P)
         else:  # P -> rod, head -> T
-            avail = p_rel - p_r
-            if avail > dp_ls:
-                q_r = k_in * math.sqrt(dp_ls)
-            elif avail > 0.0:
-                q_r = k_in * sqrt_r(avail, dlam)
-                j_r = -k_in * sqrt_r_prime(avail, dlam)
-            q_h = -k_out * sqrt_r(p_h - p_t, dlam)
-            j_h = -k_out * sqrt_r_prime(p_h - p_t, dlam)
+            q_r, j_r, q_h, j_h = _spool_flows(p_r, p_h, k_in, k_out, P)
     # port relief, make-up (anti-cavitation) and piston leakage
     if p_h > p_rel:
         q_h -= P[K.KRELIEF] * (p_h - p_rel)
