@@ -12,8 +12,10 @@ q3 pitch with + raising the front edge B. On topics (REP 103, x forward, y left,
   torque (N m);
 * ``hydraulic_state``: chamber pressures, spools, cylinder lengths/velocities.
 
-``sim/ground_truth`` is a ``std_msgs/Float64MultiArray`` laid out as :data:`GT_FIELDS`; it is
-for tests and the demo only, never read by the predictor.
+``sim/ground_truth`` is a ``std_msgs/Float64MultiArray`` laid out as :data:`GT_FIELDS` (normal
+forces ``fn_*`` and LuGre friction forces ``ff_*`` in N, edge lifts above the undeformed spring
+line in m, seed heave q2 in m); it is for tests, the demo and the bag report only, never read by
+the predictor.
 """
 
 from __future__ import annotations
@@ -27,7 +29,8 @@ import numpy as np
 JOINT_NAMES = ('boom', 'stick')
 
 GT_FIELDS = ('t', 'fn_rear', 'fn_front', 'lift_rear', 'lift_front', 'payload', 'pitch_ros',
-             'status', 'u_boom', 'u_stick', 'spool_boom', 'spool_stick', 'skid')
+             'status', 'u_boom', 'u_stick', 'spool_boom', 'spool_stick', 'skid', 'ff_rear',
+             'ff_front', 'heave')
 GT = {name: i for i, name in enumerate(GT_FIELDS)}
 
 
@@ -41,6 +44,16 @@ def seconds_to_stamp(t: float, stamp: Any) -> Any:
 
 def stamp_to_seconds(stamp: Any) -> float:
     return float(stamp.sec) + 1e-9 * float(stamp.nanosec)
+
+
+def stamp_to_ns(stamp: Any) -> int:
+    return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
+
+
+def ns_to_stamp(ns: int, stamp: Any) -> Any:
+    """Fill a builtin_interfaces/Time from integer nanoseconds (exact); returns it."""
+    stamp.sec, stamp.nanosec = divmod(int(ns), 1_000_000_000)
+    return stamp
 
 
 def ros_pitch(q3: float) -> float:
@@ -164,3 +177,100 @@ def validate_valve_command(boom: float, stick: float, swing: float,
     if abs(swing) > swing_tolerance:
         return f'swing = {swing} but swing is locked (planar model)'
     return None
+
+
+# --- monitor outcomes <-> messages (predictor, warning, offline analyzer) -------------------
+# ``msg`` may be an rclpy message or a rosbags message instance (same field names); the
+# element factories build a WhatIf of the matching kind.
+
+def fill_prediction(msg: Any, out: Any, frame_id: str, what_if_factory: Any) -> Any:
+    """StabilityPrediction from a :class:`~tipover_monitor.monitor.cycle.PredictionOutcome`."""
+    seconds_to_stamp(out.stamp, msg.header.stamp)
+    msg.header.frame_id = frame_id
+    msg.status, msg.status_detail = int(out.status), out.status_detail
+    if math.isfinite(out.state_stamp):
+        seconds_to_stamp(out.state_stamp, msg.state_stamp)
+    if out.command_stamp_ns is not None:
+        ns_to_stamp(out.command_stamp_ns, msg.command_stamp)
+    msg.command_boom, msg.command_stick = float(out.command[0]), float(out.command[1])
+    msg.horizon, msg.sample_period = float(out.horizon), float(out.sample_period)
+    msg.payload_estimate, msg.compute_time = float(out.payload_estimate), float(out.compute_time)
+    msg.time = list(out.time)
+    msg.normal_force_rear = list(out.normal_force_rear)
+    msg.normal_force_front = list(out.normal_force_front)
+    msg.pitch = [ros_pitch(v) for v in out.q3]
+    msg.load_transfer_margin = list(out.load_transfer_margin)
+    msg.margin_now, msg.min_margin = float(out.margin_now), float(out.min_margin)
+    msg.lift_off_predicted = bool(out.lift_off_predicted)
+    msg.time_to_lift_off = float(out.time_to_lift_off)
+    msg.lift_off_edge = int(out.lift_off_edge)
+    msg.zmp_min, msg.zmp_max = float(out.zmp_min), float(out.zmp_max)
+    msg.support_rear, msg.support_front = float(out.support_rear), float(out.support_front)
+    wis = []
+    for w in out.what_ifs:
+        wm = what_if_factory()
+        wm.actuator, wm.direction, wm.scale = int(w.actuator), int(w.direction), float(w.scale)
+        wm.min_margin = float(w.min_margin)
+        wm.lift_off_predicted = bool(w.lift_off_predicted)
+        wm.time_to_lift_off = float(w.time_to_lift_off)
+        wis.append(wm)
+    msg.what_ifs = wis
+    return msg
+
+
+def prediction_from_msg(msg: Any) -> Any:
+    """PredictionOutcome from a StabilityPrediction (what the warning logic reads)."""
+    from tipover_monitor.monitor.cycle import PredictionOutcome, WhatIfResult
+
+    cs = stamp_to_ns(msg.command_stamp)
+    ss = msg.state_stamp
+    return PredictionOutcome(
+        status=int(msg.status), status_detail=str(msg.status_detail),
+        stamp=stamp_to_seconds(msg.header.stamp), horizon=float(msg.horizon),
+        sample_period=float(msg.sample_period), payload_estimate=float(msg.payload_estimate),
+        command=(float(msg.command_boom), float(msg.command_stick)),
+        command_stamp_ns=cs if cs else None,
+        state_stamp=stamp_to_seconds(ss) if (ss.sec or ss.nanosec) else math.nan,
+        compute_time=float(msg.compute_time),
+        time=[float(v) for v in msg.time],
+        normal_force_rear=[float(v) for v in msg.normal_force_rear],
+        normal_force_front=[float(v) for v in msg.normal_force_front],
+        q3=[-float(v) for v in msg.pitch],
+        load_transfer_margin=[float(v) for v in msg.load_transfer_margin],
+        margin_now=float(msg.margin_now), min_margin=float(msg.min_margin),
+        time_to_lift_off=float(msg.time_to_lift_off),
+        lift_off_edge=int(msg.lift_off_edge), zmp_min=float(msg.zmp_min),
+        zmp_max=float(msg.zmp_max), support_rear=float(msg.support_rear),
+        support_front=float(msg.support_front),
+        what_ifs=[WhatIfResult(int(w.actuator), int(w.direction), float(w.scale),
+                               float(w.min_margin), float(w.time_to_lift_off))
+                  for w in msg.what_ifs])
+
+
+def fill_risk(msg: Any, r: Any, frame_id: str) -> Any:
+    """TipOverRisk from a :class:`~tipover_monitor.monitor.cycle.RiskOutcome`."""
+    seconds_to_stamp(r.stamp, msg.header.stamp)
+    msg.header.frame_id = frame_id
+    msg.level, msg.level_name = int(r.level), r.level_name
+    msg.risk = float(r.risk)
+    msg.margin_now, msg.min_margin_predicted = float(r.margin_now), float(r.min_margin_predicted)
+    msg.lift_off_predicted = bool(r.lift_off_predicted)
+    msg.time_to_lift_off = float(r.time_to_lift_off)
+    msg.edge = int(r.edge)
+    msg.payload_estimate = float(r.payload_estimate)
+    msg.reason = r.reason
+    if r.command_stamp_ns is not None:
+        ns_to_stamp(r.command_stamp_ns, msg.command_stamp)
+    return msg
+
+
+def fill_limits(msg: Any, r: Any, frame_id: str) -> Any:
+    """CommandLimits from a RiskOutcome (same stamp as its TipOverRisk)."""
+    seconds_to_stamp(r.stamp, msg.header.stamp)
+    msg.header.frame_id = frame_id
+    lim = r.limits
+    msg.boom_min, msg.stick_min = float(lim.lo[0]), float(lim.lo[1])
+    msg.boom_max, msg.stick_max = float(lim.hi[0]), float(lim.hi[1])
+    msg.boom_reason, msg.stick_reason = lim.reasons[0], lim.reasons[1]
+    msg.level = int(r.level)
+    return msg

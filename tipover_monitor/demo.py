@@ -204,30 +204,17 @@ def _table(results) -> None:
 
 
 def _write_bag(path: Path, rec, types, serialize) -> Path:
-    from rosbags.rosbag2 import StoragePlugin, Writer
-    from rosbags.typesys import Stores, get_typestore
-    from rosbags.typesys.store import Typestore  # noqa: F401
+    """The observed runs as one rosbag2 MCAP bag (tipover_monitor.bag.bagio's writer)."""
+    from tipover_monitor.bag import bagio
 
-    store = get_typestore(Stores.ROS2_JAZZY)
-    msg_dir = Path(__file__).resolve().parent.parent / 'msg_defs' / 'msg'
-    if msg_dir.is_dir():
-        from rosbags.typesys import get_types_from_msg
-        add = {}
-        for f in msg_dir.glob('*.msg'):
-            add.update(get_types_from_msg(f.read_text(), f'tipover_msgs/msg/{f.stem}'))
-        store.register(add)
-    if path.exists():
-        import shutil
-        shutil.rmtree(path)
-    conns = {}
-    with Writer(path, version=9, storage_plugin=StoragePlugin.MCAP) as w:
+    with bagio.BagWriter(path, overwrite=True) as w:
         for topic, ns, msg in rec:
-            if topic not in conns:
-                ty = type(msg)
-                mod = ty.__module__.split('.')[0]
-                conns[topic] = w.add_connection(topic, f'{mod}/msg/{ty.__name__}',
-                                                typestore=store)
-            w.write(conns[topic], ns, serialize(msg))
+            ty = type(msg)
+            name = f'{ty.__module__.split(".")[0]}/msg/{ty.__name__}'
+            if topic not in w.conns:
+                w.add_topic(topic, name)
+            raw, _ = bagio.canonical_cdr(w.store, serialize(msg), name, ty)
+            w.write(topic, ns, raw)
     return path
 
 

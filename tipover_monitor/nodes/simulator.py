@@ -231,6 +231,9 @@ def make_node():  # noqa: C901 - one constructor, long but flat
             gt.data[g['spool_boom']], gt.data[g['spool_stick']] = float(self.x[12]), float(
                 self.x[13])
             gt.data[g['skid']] = float(self.x[0])
+            gt.data[g['heave']] = float(self.x[1])
+            gt.data[g['ff_rear']] = float(aux[AG + GR.FF_R])
+            gt.data[g['ff_front']] = float(aux[AG + GR.FF_F])
             self.pub_js.publish(js)
             self.pub_odom.publish(od)
             self.pub_hyd.publish(hy)

@@ -6,14 +6,16 @@ Subscribes ``tipover/prediction``; publishes ``tipover/risk`` (TipOverRisk) and
 additionally right after each new prediction (low latency). Fail-safe: no prediction for
 ``stale_timeout`` s or a prediction reporting stale inputs -> LEVEL_STALE; a failed prediction
 or none yet -> LEVEL_UNKNOWN; both with conservative limits (``fail_safe_limit``), never SAFE.
+
+The logic is :class:`tipover_monitor.monitor.cycle.WarningCycle` (shared with ``bag_analyze``).
 """
 
 from __future__ import annotations
 
-import math
-
+from tipover_monitor import conversions as CV
 from tipover_monitor.monitor import limits as LM
 from tipover_monitor.monitor import risk as RK
+from tipover_monitor.monitor.cycle import WarningConfig, WarningCycle
 from tipover_monitor.nodes._common import ConfigError, declare, diagnostic, latched_qos, run_node
 
 
@@ -64,12 +66,9 @@ def make_node():
                                         '|command| cap when stale/unknown', lo=0.0, hi=1.0))
             self.frame = declare(self, 'base_frame', 'base_link', 'Frame id of the outputs')
             try:
-                self.risk = RK.RiskTracker(rc)
-                self.lims = LM.LimitTracker(lc)
+                self.cycle = WarningCycle(WarningConfig(self.stale_timeout, rc, lc))
             except ValueError as exc:
                 raise ConfigError(str(exc)) from exc
-            self.last_pred = None
-            self.last_rx = -math.inf
             self.reason = 'no prediction yet'
             self.level_counts: dict[str, int] = {}
             self.pub_risk = self.create_publisher(TipOverRisk, 'tipover/risk', latched_qos())
@@ -86,74 +85,22 @@ def make_node():
             return self.get_clock().now().nanoseconds * 1e-9
 
         def on_pred(self, msg) -> None:
-            self.last_pred = msg
-            self.last_rx = self.now()
-            self.evaluate(fresh=True)
+            self.publish(self.cycle.on_prediction(CV.prediction_from_msg(msg), self.now()))
 
         def on_timer(self) -> None:
-            self.evaluate(fresh=False)
+            self.publish(self.cycle.on_timer(self.now()))
 
-        def evaluate(self, fresh: bool) -> None:
+        def publish(self, r) -> None:
             TipOverRisk, CommandLimits = self.msgs
-            now = self.now()
-            p = self.last_pred
-            r = TipOverRisk()
-            r.header.stamp = self.get_clock().now().to_msg()
-            r.header.frame_id = self.frame
-            r.time_to_lift_off = math.nan
-            r.margin_now = r.min_margin_predicted = math.nan
-            r.risk = 1.0
-            fail = None
-            if p is None:
-                fail = (RK.UNKNOWN, 'no prediction received yet')
-            elif now - self.last_rx > self.stale_timeout:
-                fail = (RK.STALE, f'no prediction for {now - self.last_rx:.2f} s')
-            elif p.status in (SP.STATUS_STALE_INPUT, SP.STATUS_NO_STATE):
-                fail = (RK.STALE, f'predictor: {p.status_detail}')
-            elif p.status != SP.STATUS_OK:
-                fail = (RK.UNKNOWN, f'prediction failed: {p.status_detail}')
-            if p is not None:
-                r.payload_estimate = p.payload_estimate
-                r.command_stamp = p.command_stamp
-            if fail is not None:
-                level = self.risk.fail(fail[0], now)
-                r.reason = fail[1]
-                lim = self.lims.fail_safe(now, fail[1])
-            else:
-                s = RK.PredictionSummary(p.margin_now, p.min_margin, p.time_to_lift_off,
-                                         p.status_detail == 'overturned')
-                level = self.risk.update(s, now)
-                r.risk = RK.risk_score(s, p.horizon)
-                r.margin_now = p.margin_now
-                r.min_margin_predicted = p.min_margin
-                r.lift_off_predicted = p.lift_off_predicted
-                r.time_to_lift_off = p.time_to_lift_off
-                r.edge = p.lift_off_edge
-                r.reason = (f'edge {"rear" if p.lift_off_edge == 1 else "front"} unloads in '
-                            f'{p.time_to_lift_off:.2f} s' if p.lift_off_predicted else
-                            f'min predicted margin {p.min_margin:.2f}')
-                variants = [LM.Variant(w.actuator, w.direction, w.scale, w.min_margin,
-                                       w.time_to_lift_off) for w in p.what_ifs]
-                tgt, safe = LM.target_limits((p.command_boom, p.command_stick), p.min_margin,
-                                             p.time_to_lift_off, variants, self.lims.cfg)
-                lim = self.lims.update(tgt, safe, now) if fresh else self.lims.current.copy()
-            r.level = level
-            r.level_name = RK.NAMES[level]
             self.level_counts[r.level_name] = self.level_counts.get(r.level_name, 0) + 1
-            c = CommandLimits()
-            c.header = r.header
-            c.boom_min, c.stick_min = lim.lo
-            c.boom_max, c.stick_max = lim.hi
-            c.boom_reason, c.stick_reason = lim.reasons
-            c.level = level
-            self.pub_risk.publish(r)
-            self.pub_lim.publish(c)
+            self.pub_risk.publish(CV.fill_risk(TipOverRisk(), r, self.frame))
+            self.pub_lim.publish(CV.fill_limits(CommandLimits(), r, self.frame))
             self.reason = r.reason
 
         def diag(self) -> None:
-            lvl = 0 if self.risk.level not in (RK.STALE, RK.UNKNOWN) else 1
+            lvl = 0 if self.cycle.risk.level not in (RK.STALE, RK.UNKNOWN) else 1
             self.pub_diag.publish(diagnostic(
-                self, 'tipover_monitor: warning', lvl, RK.NAMES[self.risk.level],
+                self, 'tipover_monitor: warning', lvl, RK.NAMES[self.cycle.risk.level],
                 {'reason': self.reason, **self.level_counts}))
 
     return WarningNode()

@@ -1,0 +1,6 @@
+# SPDX-License-Identifier: Apache-2.0
+from pathlib import Path
+import sys
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / 'integration'))

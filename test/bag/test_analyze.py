@@ -1,0 +1,56 @@
+# SPDX-License-Identifier: Apache-2.0
+"""Offline analysis of the sample bags (recorded live over DDS) reproduces the live risk
+timeline: risk level equal >= 90 % of the time, equal within +/- 0.25 s >= 98 % of the time,
+first WARNING within 0.25 s of the live one."""
+
+from __future__ import annotations
+
+from bagtools import BAGS
+from mcap_ros2.reader import read_ros2_messages
+import pytest
+
+from tipover_monitor.bag import analyze, bagio
+
+AGREE_EXACT = 0.90
+AGREE_WITHIN_TOL = 0.98
+FIRST_WARNING_TOL = 0.25   # s
+
+
+@pytest.mark.parametrize('name', ['pick_and_place', 'aggressive', 'low_friction'])
+def test_offline_reproduces_live_risk(name, tmp_path):
+    out = tmp_path / 'an'
+    args = analyze.build_parser().parse_args(
+        [str(BAGS / name), '-o', str(out), '-q'] + (['--no-report'] if name != 'aggressive'
+                                                    else []))
+    s = analyze.analyze(args)
+    print(s.text())
+    c = s.live_vs_offline
+    assert c, 'no live risk timeline compared'
+    assert c['exact'] >= AGREE_EXACT and c['within_tol'] >= AGREE_WITHIN_TOL, c
+    assert s.first_warning is not None and s.live_first_warning is not None
+    assert abs(s.first_warning - s.live_first_warning) <= FIRST_WARNING_TOL
+    assert c['max_level_live'] == c['max_level_offline']
+    assert s.n_failed == 0 and s.n_predictions > 10 * s.duration
+    # the output bag: offline results + the live ones kept under /live, readable by both
+    with bagio.BagReader(out) as r:
+        assert {'/tipover/prediction', '/tipover/risk', '/tipover/command_limits',
+                '/live/tipover/risk', '/joint_states'} <= set(r.topics)
+        n_risk = r.topics['/tipover/risk'].count
+        levels = [r.decode(t, raw).level for t, _, raw in r.messages([r.topics['/tipover/risk']])]
+    mc = [m.ros_msg.level for m in read_ros2_messages(str(out / 'an.mcap'),
+                                                        topics=['/tipover/risk'])]
+    assert len(mc) == n_risk and mc == levels
+    if name == 'aggressive':
+        assert s.first_lift_off is not None and s.lift_off_edge == 'rear'
+        assert s.warning_lead is not None and s.warning_lead >= 1.0
+        assert (tmp_path / 'an.png').stat().st_size > 20_000
+
+
+def test_same_logic_as_the_nodes():
+    """The nodes hold no per-cycle logic of their own: they call monitor.cycle."""
+    from pathlib import Path
+    src = Path(analyze.__file__).resolve().parents[1] / 'nodes'
+    pred = (src / 'predictor.py').read_text()
+    warn = (src / 'warning.py').read_text()
+    assert 'PredictorCycle' in pred and '.predict(' not in pred and 'what_if(' not in pred
+    assert 'WarningCycle' in warn and 'target_limits' not in warn and '.update(' not in warn

@@ -1,0 +1,80 @@
+# SPDX-License-Identifier: Apache-2.0
+"""record and replay over DDS (loopback, the session's domain id)."""
+
+from __future__ import annotations
+
+import os
+import signal
+import sys
+import time
+
+from bagtools import BAGS, derive_bag
+from rosgraph_msgs.msg import Clock
+from rosprobe import Probe
+from sensor_msgs.msg import JointState
+from tipover_msgs.msg import ValveCommand
+import yaml
+
+from tipover_monitor.bag import bagio
+
+PY = sys.executable
+
+
+def test_record_simulator_until_sigint(launch_process, tmp_path):
+    """The simulator's 100 Hz topics recorded; SIGINT finalizes a readable bag."""
+    launch_process([PY, '-m', 'tipover_monitor.nodes.simulator'], name='simulator')
+    out = tmp_path / 'rec'
+    rec = launch_process([PY, '-m', 'tipover_monitor.bag.record', '-o', str(out),
+                          '--progress', '1', 'joint_states', 'base_odom', 'hydraulic_state',
+                          'sim/ground_truth', 'valve_cmd'], name='record')
+    log = tmp_path / '01-record.log'
+    end = time.monotonic() + 30
+    while time.monotonic() < end and '/joint_states 1' not in log.read_text():
+        time.sleep(0.2)    # wait until samples arrive (simulator start-up ~3 s)
+    time.sleep(2.0)
+    os.killpg(rec.pid, signal.SIGINT)
+    assert rec.wait(timeout=20) == 0, launch_process.log_of(rec)
+    with bagio.BagReader(out) as r:
+        js = r.topics['/joint_states']
+        span = r.duration
+        assert js.count >= 90 * (span - 0.5), (js.count, span)
+        assert js.qos[0].reliability.name == 'BEST_EFFORT'
+        n = sum(1 for _ in r.messages([js]))
+        assert n == js.count
+    meta = yaml.safe_load((out / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    assert meta['version'] == 9 and meta['storage_identifier'] == 'mcap'
+    assert not list(tmp_path.glob('.*partial*'))
+    assert 'never appeared: /valve_cmd' in launch_process.log_of(rec)
+
+
+def test_replay_rate_clock_remap_selection(launch_process, tmp_path):
+    bag = derive_bag(BAGS / 'aggressive', tmp_path / 'b', 2.0)
+    with bagio.BagReader(bag) as r:
+        want_js = r.topics['/joint_states'].count
+        want_cmd = r.topics['/valve_cmd'].count
+        dur = r.duration
+        ts = [t_ns for _, t_ns, _ in r.messages([r.topics['/joint_states']])]
+        js_span = (ts[-1] - ts[0]) * 1e-9
+    p = Probe('replay_probe')
+    try:
+        p.record('js2', JointState)
+        p.record('valve_cmd', ValveCommand, 'command')
+        p.record('/clock', Clock, 'command')
+        p.record('base_odom', JointState)           # not selected: must stay silent
+        proc = launch_process([PY, '-m', 'tipover_monitor.bag.replay', str(bag), '--rate', '2',
+                               '--clock', '--delay', '2.0', '--topics', 'joint_states',
+                               'valve_cmd', '--remap', 'joint_states:=js2'], name='replay')
+        ok = p.wait_for(lambda: proc.poll() is not None, 30.0)
+        assert ok and proc.returncode == 0, launch_process.log_of(proc)
+        p.spin_for(0.3)
+        js = p.msgs['js2']
+        assert len(js) >= 0.98 * want_js, (len(js), want_js)
+        assert len(p.msgs['valve_cmd']) == want_cmd
+        assert not p.msgs['base_odom']
+        span = js[-1][0] - js[0][0]
+        assert abs(span - js_span / 2) < 0.15, (span, js_span)   # rate x2
+        clocks = [c.clock.sec + 1e-9 * c.clock.nanosec for _, c in p.msgs['/clock']]
+        assert clocks and all(b >= a for a, b in zip(clocks, clocks[1:], strict=False))
+        assert clocks[-1] - clocks[0] > 0.8 * dur
+    finally:
+        p.close()

@@ -1,0 +1,719 @@
+# SPDX-License-Identifier: Apache-2.0
+"""bag_analyze: run the predictor and warning logic offline over a bag (no DDS).
+
+Reads the measurements (joint_states, base_odom, hydraulic_state) and valve commands of a bag
+and drives the very classes the predictor and warning nodes run
+(:mod:`tipover_monitor.monitor.cycle`) with a virtual clock: the bag's receive times, the
+predictor's ``rate`` timer and its command-triggered cycles, the warning's timer. The rollouts
+run in parallel worker processes (--jobs), so a bag is analyzed many times faster than real time.
+Writes a new bag with the inputs, the offline ``/tipover/prediction``, ``/tipover/risk`` and
+``/tipover/command_limits`` (a live run's outputs, if the bag has them, are kept under
+``/live/...``), a PNG report (base skid/heave/pitch, edge heights against the undeformed spring
+line, friction and normal forces from ``sim/ground_truth`` when recorded, risk level and limits
+over time) and prints a summary: first lift-off, minimum margin, warning lead time and, when the
+bag holds a live risk timeline, how closely the offline one reproduces it.
+
+    bag_analyze bags/aggressive                      # -> bags/aggressive_analysis{,.png}
+    bag_analyze run1 -o out/run1_offline --report out/run1.png --params-file my.params.yaml
+
+Outputs are written under temporary names and renamed when complete; on any error nothing is
+left at the output paths.
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Callable
+from dataclasses import dataclass, field
+import math
+import os
+from pathlib import Path
+import sys
+import time
+from typing import Any
+
+import numpy as np
+
+from tipover_monitor import conversions as CV
+from tipover_monitor.bag import bagio
+from tipover_monitor.bag.errors import (
+    EXIT_CODES_HELP,
+    EXIT_OK,
+    BagDataError,
+    BagOutputError,
+    BagTopicError,
+    BagUsageError,
+)
+from tipover_monitor.bag.record import run_tool
+from tipover_monitor.monitor import limits as LM
+from tipover_monitor.monitor import risk as RK
+from tipover_monitor.monitor.cycle import (
+    STATUS_FAILED,
+    STATUS_OK,
+    PredictionOutcome,
+    PredictorConfig,
+    PredictorCycle,
+    RiskOutcome,
+    RolloutJob,
+    WarningConfig,
+    WarningCycle,
+    compute,
+    make_model_predictor,
+)
+
+MEASUREMENTS = {'joint_states': ('sensor_msgs/msg/JointState', 'joints', CV.joints_from_msg),
+                'base_odom': ('nav_msgs/msg/Odometry', 'base', CV.base_from_msg),
+                'hydraulic_state': ('tipover_msgs/msg/HydraulicState', 'hydraulics',
+                                    CV.hydraulics_from_msg)}
+COMMAND = ('valve_cmd', 'tipover_msgs/msg/ValveCommand')
+GROUND_TRUTH = ('sim/ground_truth', 'std_msgs/msg/Float64MultiArray')
+LIVE = {'tipover/prediction': 'tipover_msgs/msg/StabilityPrediction',
+        'tipover/risk': 'tipover_msgs/msg/TipOverRisk',
+        'tipover/command_limits': 'tipover_msgs/msg/CommandLimits'}
+SWING_TOL = 1e-6            # ValveCommand.SWING_LOCKED_TOLERANCE
+# live vs offline risk timeline: levels compared every COMPARE_DT s; a sample agrees within the
+# time tolerance if the offline level equals the live level somewhere within +/- TIME_TOL s.
+COMPARE_DT = 0.01
+TIME_TOL = 0.25
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(
+        prog='bag_analyze', description=__doc__.split('\n\n')[0],
+        epilog=__doc__.split('\n\n', 1)[1] + '\n' + EXIT_CODES_HELP,
+        formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('bag', help='rosbag2 folder with joint_states, base_odom, hydraulic_state '
+                    '(and valve_cmd)')
+    ap.add_argument('-o', '--output', default=None,
+                    help='output bag folder (default: BAG_analysis)')
+    ap.add_argument('--report', default=None, help='PNG report (default: OUTPUT.png)')
+    ap.add_argument('--no-bag', action='store_true', help='write no output bag')
+    ap.add_argument('--no-report', action='store_true', help='write no PNG report')
+    ap.add_argument('--no-inputs', action='store_true',
+                    help='output bag: only the offline results, not the input topics')
+    ap.add_argument('--overwrite', action='store_true', help='replace existing outputs')
+    ap.add_argument('--params-file', default=None,
+                    help='ROS 2 parameters YAML (predictor: / warning: sections, as '
+                    'config/monitor.params.yaml); default: the nodes\' defaults')
+    ap.add_argument('--namespace', default='', help='topic namespace in the bag (e.g. /robot1)')
+    ap.add_argument('--skip-invalid', action='store_true',
+                    help='drop non-finite measurements (as the live predictor does) instead '
+                    'of failing with exit 5')
+    ap.add_argument('-j', '--jobs', type=int, default=0,
+                    help='rollout worker processes (default: one per CPU; 1 = in-process)')
+    ap.add_argument('--json', default=None, help='also write the summary as JSON here')
+    ap.add_argument('-q', '--quiet', action='store_true', help='no progress lines')
+    return ap
+
+
+# --- configuration -------------------------------------------------------------------------
+
+def load_params(path: str | None) -> tuple[PredictorConfig, WarningConfig, float]:
+    """Predictor + warning configs (and the warning rate) from a ROS 2 parameters file."""
+    pc, wr = PredictorConfig(), 20.0
+    if path is None:
+        return pc, WarningConfig(), wr
+    import yaml
+
+    try:
+        doc = yaml.safe_load(Path(path).read_text())
+    except (OSError, yaml.YAMLError) as exc:
+        raise BagUsageError(f'{path}: cannot read parameters: {exc}') from exc
+
+    def section(name: str) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        if not isinstance(doc, dict):
+            return out
+        for key in ('/**', name, '/' + name):
+            v = doc.get(key)
+            if isinstance(v, dict) and isinstance(v.get('ros__parameters'), dict):
+                out.update(v['ros__parameters'])
+        return out
+
+    p, w = section('predictor'), section('warning')
+    try:
+        kw = {k: p[k] for k in PredictorConfig.__dataclass_fields__ if k in p}
+        if 'what_if_scales' in kw:
+            kw['what_if_scales'] = tuple(float(s) for s in kw['what_if_scales'])
+        if 'dt' in p:
+            kw['dt'] = float(p['dt'])
+        pc = PredictorConfig(**kw)
+        pc.validate()
+        d = RK.RiskConfig()
+        rc = RK.RiskConfig(**{k: float(w.get(k, getattr(d, k)))
+                              for k in RK.RiskConfig.__dataclass_fields__})
+        ld = LM.LimitConfig()
+        lc = LM.LimitConfig(safe_margin=float(w.get('limit_safe_margin', ld.safe_margin)),
+                            relax_rate=float(w.get('limit_relax_rate', ld.relax_rate)),
+                            fail_safe_limit=float(w.get('fail_safe_limit', ld.fail_safe_limit)))
+        rc.validate()
+        lc.validate()
+        wc = WarningConfig(float(w.get('stale_timeout', 0.3)), rc, lc)
+        wr = float(w.get('rate', wr))
+    except (TypeError, ValueError) as exc:
+        raise BagUsageError(f'{path}: invalid parameters: {exc}') from exc
+    return pc, wc, wr
+
+
+# --- reading -------------------------------------------------------------------------------
+
+@dataclass
+class Inputs:
+    """What the analysis reads from the bag (times in s, bag receive time)."""
+
+    t0: float
+    t_end: float
+    events: list[tuple[float, int, str, Any]]        # (t, order, kind, payload) sorted
+    raw: list[tuple[int, str, bytes]]                # (t_ns, topic, raw) of copied topics
+    topics: dict[str, bagio.TopicInfo]
+    odom: list[tuple[float, np.ndarray]]             # (stamp t, q1..q3 seed)
+    gt: list[tuple[float, list[float]]]
+    live_risk: list[tuple[float, int]]
+    live_limits: list[tuple[float, tuple[float, float, float, float]]]
+    n_invalid: int = 0
+    n_rejected_cmd: int = 0
+
+
+def _check_stamp(reader: bagio.BagReader, t: bagio.TopicInfo, i: int, stamp: float,
+                 last: dict[str, float]) -> None:
+    prev = last.get(t.name)
+    if prev is not None and stamp < prev:
+        raise BagDataError(f'{reader.path}: topic {t.name}: message {i}: header stamp goes '
+                           f'backwards ({stamp:.6f} s after {prev:.6f} s)')
+    last[t.name] = stamp
+
+
+def read_inputs(reader: bagio.BagReader, ns: str, skip_invalid: bool, copy_inputs: bool,
+                progress: Callable[[str], None]) -> Inputs:
+    def name(topic: str) -> str:
+        return (ns.rstrip('/') + '/' + topic) if ns else topic
+
+    meas = {reader.require(name(k), v[0]).name: (k, v) for k, v in MEASUREMENTS.items()}
+    wanted = dict(meas)
+    cmd = reader.find(name(COMMAND[0]))
+    if cmd is not None:
+        reader.require(cmd.name, COMMAND[1])
+    gt = reader.find(name(GROUND_TRUTH[0]))
+    if gt is not None and gt.msgtype != GROUND_TRUTH[1]:
+        raise BagTopicError(f'{reader.path}: topic {gt.name} is {gt.msgtype}, expected '
+                            f'{GROUND_TRUTH[1]}')
+    live = {}
+    for k, ty in LIVE.items():
+        t = reader.find(name(k))
+        if t is not None and t.msgtype == ty:
+            reader.check_decodable(t)
+            live[t.name] = k
+    sel = [reader.topics[n] for n in wanted]
+    sel += [t for t in (cmd, gt) if t is not None]
+    sel += [reader.topics[n] for n in live]
+    if copy_inputs:
+        # every other decodable topic is copied too (diagnostics, operator commands, ...)
+        sel += [t for t in reader.topics.values() if t not in sel
+                and t.msgtype in reader.reader.typestore.fielddefs]
+    events: list[tuple[float, int, str, Any]] = []
+    raw_out: list[tuple[int, str, bytes]] = []
+    odom: list[tuple[float, np.ndarray]] = []
+    gts: list[tuple[float, list[float]]] = []
+    live_risk: list[tuple[float, int]] = []
+    live_lim: list[tuple[float, tuple[float, float, float, float]]] = []
+    last: dict[str, float] = {}
+    index: dict[str, int] = {}
+    n_invalid = n_rej = 0
+    total = max(1, sum(t.count for t in sel))
+    n = 0
+    t_prog = time.monotonic()
+    for t, t_ns, raw in reader.messages(sel):
+        n += 1
+        i = index[t.name] = index.get(t.name, -1) + 1
+        now = t_ns * 1e-9
+        if copy_inputs or t.name not in live:
+            raw_out.append((t_ns, t.name, raw))
+        if time.monotonic() - t_prog > 2.0:
+            t_prog = time.monotonic()
+            progress(f'reading {100 * n / total:3.0f} %')
+        if t.name in meas:
+            msg = reader.decode(t, raw)
+            key, (_, stream, parse) = meas[t.name]
+            stamp = CV.stamp_to_seconds(msg.header.stamp)
+            try:
+                vals = parse(msg)
+            except ValueError as exc:
+                if not skip_invalid:
+                    raise BagDataError(f'{reader.path}: topic {t.name}: message {i} '
+                                       f'(t = {now - reader.start_ns * 1e-9:.3f} s): {exc}'
+                                       ) from exc
+                n_invalid += 1
+                continue
+            _check_stamp(reader, t, i, stamp, last)
+            events.append((now, 0, stream, (stamp, vals)))
+            if stream == 'base':
+                odom.append((now, vals[0]))
+        elif cmd is not None and t.name == cmd.name:
+            msg = reader.decode(t, raw)
+            stamp_ns = CV.stamp_to_ns(msg.header.stamp)
+            vals3 = (float(msg.boom), float(msg.stick), float(msg.swing))
+            if not all(math.isfinite(v) for v in vals3):
+                if not skip_invalid:
+                    raise BagDataError(f'{reader.path}: topic {t.name}: message {i}: '
+                                       f'non-finite valve command {vals3}')
+                n_invalid += 1
+                continue
+            _check_stamp(reader, t, i, stamp_ns * 1e-9, last)
+            if CV.validate_valve_command(*vals3, SWING_TOL) is not None:
+                n_rej += 1      # the nodes ignore it as well
+                continue
+            events.append((now, 0, 'cmd', (vals3[0], vals3[1], stamp_ns)))
+        elif gt is not None and t.name == gt.name:
+            gts.append((now, [float(v) for v in reader.decode(t, raw).data]))
+        elif t.name in live:
+            kind = live[t.name]
+            if kind == 'tipover/risk':
+                live_risk.append((now, int(reader.decode(t, raw).level)))
+            elif kind == 'tipover/command_limits':
+                m = reader.decode(t, raw)
+                live_lim.append((now, (m.boom_min, m.boom_max, m.stick_min, m.stick_max)))
+    if not odom:
+        raise BagDataError(f'{reader.path}: no valid base_odom measurement')
+    t0 = reader.start_ns * 1e-9
+    return Inputs(t0, reader.end_ns * 1e-9, events, raw_out, reader.topics, odom, gts,
+                  live_risk, live_lim, n_invalid, n_rej)
+
+
+# --- the offline monitor -------------------------------------------------------------------
+
+_WORKER: dict[str, Any] = {}
+
+
+def _worker_init(cfg: PredictorConfig) -> None:
+    _WORKER['cfg'] = cfg
+    _WORKER['cache'] = {}
+
+
+def _worker_compute(job: RolloutJob) -> PredictionOutcome:
+    cfg: PredictorConfig = _WORKER['cfg']
+    cache: dict[float, Any] = _WORKER['cache']
+    pred = cache.get(job.model_payload)
+    if pred is None:
+        if len(cache) > 8:
+            cache.clear()
+        pred = cache[job.model_payload] = make_model_predictor(cfg, job.model_payload)
+    t0 = time.perf_counter()
+    out = compute(pred, job, cfg)
+    out.compute_time = time.perf_counter() - t0
+    return out
+
+
+def run_predictor(inp: Inputs, cfg: PredictorConfig, jobs: int,
+                  progress: Callable[[str], None]) -> tuple[list[PredictionOutcome], int]:
+    """The predictor node over the bag: schedule + estimator in order, rollouts in parallel."""
+    cycle = PredictorCycle(cfg)
+    planned: list[RolloutJob | PredictionOutcome] = []
+    period = 1.0 / cfg.rate
+    k = 1
+    t_first = inp.events[0][0] if inp.events else inp.t0
+    for now, _, kind, payload in inp.events:
+        while t_first + k * period <= now:        # the rate timer, between messages
+            tt = t_first + k * period
+            if cycle.timer_due(tt):
+                planned.append(cycle.plan(tt))
+            k += 1
+        if kind == 'cmd':
+            if cycle.set_command(payload[0], payload[1], payload[2], now):
+                planned.append(cycle.plan(now))
+        else:
+            stamp, vals = payload
+            cycle.add_measurement(kind, stamp, now, *vals)
+    while t_first + k * period <= inp.t_end:
+        tt = t_first + k * period
+        if cycle.timer_due(tt):
+            planned.append(cycle.plan(tt))
+        k += 1
+    todo = [(i, j) for i, j in enumerate(planned) if isinstance(j, RolloutJob)]
+    results: list[Any] = list(planned)
+    n_jobs = jobs if jobs > 0 else len(os.sched_getaffinity(0))
+    t_prog = time.monotonic()
+    if n_jobs <= 1 or len(todo) < 20:
+        preds: dict[float, Any] = {cycle.model_payload: cycle.pred}
+        for n, (i, j) in enumerate(todo):
+            p = preds.get(j.model_payload)
+            if p is None:
+                p = preds[j.model_payload] = make_model_predictor(cfg, j.model_payload)
+            t0 = time.perf_counter()
+            results[i] = compute(p, j, cfg)
+            results[i].compute_time = time.perf_counter() - t0
+            if time.monotonic() - t_prog > 2.0:
+                t_prog = time.monotonic()
+                progress(f'rollouts {100 * (n + 1) / len(todo):3.0f} %')
+    else:
+        import multiprocessing as mp
+
+        # numba kernels are compiled (or loaded) here, before the fork
+        cycle.pred.predict(todo[0][1].x0, np.zeros(2))
+        ctx = mp.get_context('fork')
+        with ctx.Pool(n_jobs, initializer=_worker_init, initargs=(cfg,)) as pool:
+            it = pool.imap(_worker_compute, [j for _, j in todo], chunksize=8)
+            for n, ((i, _), out) in enumerate(zip(todo, it, strict=True)):
+                results[i] = out
+                if time.monotonic() - t_prog > 2.0:
+                    t_prog = time.monotonic()
+                    progress(f'rollouts {100 * (n + 1) / len(todo):3.0f} % ({n_jobs} workers)')
+    return results, n_jobs
+
+
+def run_warning(preds: list[PredictionOutcome], cfg: WarningConfig, rate: float, t_first: float,
+                t_end: float) -> list[RiskOutcome]:
+    """The warning node over the predictions (each received at its stamp) and its timer."""
+    w = WarningCycle(cfg)
+    out: list[RiskOutcome] = []
+    period = 1.0 / rate
+    k = 1
+    for p in preds:
+        while t_first + k * period < p.stamp:
+            out.append(w.on_timer(t_first + k * period))
+            k += 1
+        out.append(w.on_prediction(p, p.stamp))
+    while t_first + k * period <= t_end:
+        out.append(w.on_timer(t_first + k * period))
+        k += 1
+    return out
+
+
+# --- comparison and summary ----------------------------------------------------------------
+
+def _valid(level: int) -> bool:
+    return level not in (RK.STALE, RK.UNKNOWN)
+
+
+def step_at(series: list[tuple[float, int]], ts: np.ndarray) -> np.ndarray:
+    t = np.array([s[0] for s in series])
+    v = np.array([s[1] for s in series])
+    idx = np.searchsorted(t, ts, side='right') - 1
+    out = np.where(idx >= 0, v[np.clip(idx, 0, None)], RK.UNKNOWN)
+    return out
+
+
+def compare_timelines(live: list[tuple[float, int]], offline: list[tuple[float, int]],
+                      tol: float = TIME_TOL) -> dict[str, Any]:
+    """Agreement of two risk-level step series over the window where both are valid."""
+    lv = [s for s in live if _valid(s[1])]
+    ov = [s for s in offline if _valid(s[1])]
+    if not lv or not ov:
+        return {}
+    a, b = max(lv[0][0], ov[0][0]), min(live[-1][0], offline[-1][0])
+    if b <= a:
+        return {}
+    ts = np.arange(a, b, COMPARE_DT)
+    lv_, of_ = step_at(live, ts), step_at(offline, ts)
+    exact = float(np.mean(lv_ == of_))
+    k = int(round(tol / COMPARE_DT))
+    ok = np.zeros(ts.size, bool)
+    for s in range(-k, k + 1):
+        ok |= of_ == np.roll(lv_, s)
+    first = {}
+    for lev in (RK.CAUTION, RK.WARNING, RK.DANGER, RK.TIPPING):
+        tl = ts[(lv_ >= lev) & (lv_ <= RK.TIPPING)]
+        to = ts[(of_ >= lev) & (of_ <= RK.TIPPING)]
+        if tl.size or to.size:
+            first[RK.NAMES[lev]] = (float(tl[0] - a) if tl.size else None,
+                                    float(to[0] - a) if to.size else None)
+    return {'window_s': float(b - a), 'exact': exact, 'within_tol': float(np.mean(ok)),
+            'tol_s': tol, 'max_level_live': int(lv_[lv_ <= RK.TIPPING].max(initial=0)),
+            'max_level_offline': int(of_[of_ <= RK.TIPPING].max(initial=0)),
+            'first_time': first, 't_window_start': float(a)}
+
+
+@dataclass
+class Summary:
+    bag: str
+    duration: float
+    wall_time: float = 0.0
+    analysis_time: float = 0.0
+    speedup: float = 0.0
+    workers: int = 1
+    n_predictions: int = 0
+    n_rollouts: int = 0
+    n_failed: int = 0
+    n_stale: int = 0
+    first_lift_off: float | None = None          # s from bag start
+    lift_off_edge: str = ''
+    max_lift: float = 0.0                        # m above the undeformed spring line
+    min_margin: float | None = None
+    min_margin_time: float | None = None
+    max_level: str = ''
+    first_warning: float | None = None
+    warning_lead: float | None = None
+    live_first_warning: float | None = None
+    live_warning_lead: float | None = None
+    live_vs_offline: dict[str, Any] = field(default_factory=dict)
+    outputs: list[str] = field(default_factory=list)
+    invalid_dropped: int = 0
+    rejected_commands: int = 0
+
+    def text(self) -> str:
+        def f(v: float | None, fmt: str = '.2f', unit: str = ' s') -> str:
+            return '-' if v is None else f'{v:{fmt}}{unit}'
+        lines = [
+            f'bag            {self.bag} ({self.duration:.1f} s)',
+            f'analysis       {self.wall_time:.2f} s wall ({self.speedup:.1f}x real time; '
+            f'{self.workers} worker(s)); {self.n_predictions} predictions, {self.n_rollouts} '
+            f'with rollouts, {self.n_failed} failed, {self.n_stale} stale/no-state',
+            f'first lift-off {f(self.first_lift_off)} {self.lift_off_edge} '
+            f'(max lift {1e3 * self.max_lift:.1f} mm above the spring line)',
+            f'min margin     {f(self.min_margin, ".3f", "")} at {f(self.min_margin_time)}',
+            f'max risk level {self.max_level}; first WARNING {f(self.first_warning)}; '
+            f'warning lead time {f(self.warning_lead)}',
+        ]
+        if self.live_vs_offline:
+            c = self.live_vs_offline
+            lines.append(f'live run       first WARNING {f(self.live_first_warning)}; lead time '
+                         f'{f(self.live_warning_lead)}')
+            firsts = ', '.join(f'{k} {f(v[0])}/{f(v[1])}' for k, v in c['first_time'].items())
+            lines.append(f'live vs offline risk level: {100 * c["exact"]:.1f} % of '
+                         f'{c["window_s"]:.1f} s equal, {100 * c["within_tol"]:.1f} % within '
+                         f'+/-{c["tol_s"]:.2f} s; first time at level (live/offline from window '
+                         f'start): {firsts}')
+        if self.invalid_dropped or self.rejected_commands:
+            lines.append(f'dropped        {self.invalid_dropped} invalid measurements, '
+                         f'{self.rejected_commands} rejected valve commands')
+        for o in self.outputs:
+            lines.append(f'wrote          {o}')
+        return '\n'.join(lines)
+
+
+def lift_series(inp: Inputs, kin: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Receive times and rear/front edge heights above the undeformed spring line (m),
+    from the measured base pose (the seed's h_A = q2 - b_r sin q3, h_B = q2 + b_f sin q3)."""
+    t = np.array([o[0] for o in inp.odom]) - inp.t0
+    q = np.array([o[1] for o in inp.odom])
+    s3 = np.sin(q[:, 2])
+    return t, q[:, 1] - kin.br * s3 - kin.x0, q[:, 1] + kin.bf * s3 - kin.x0
+
+
+def summarize(inp: Inputs, preds: list[PredictionOutcome], risks: list[RiskOutcome], kin: Any,
+              bag: str, duration: float) -> Summary:
+    s = Summary(bag=bag, duration=duration, invalid_dropped=inp.n_invalid,
+                rejected_commands=inp.n_rejected_cmd)
+    s.n_predictions = len(preds)
+    s.n_rollouts = sum(p.status in (STATUS_OK, STATUS_FAILED) for p in preds)
+    s.n_failed = sum(p.status == STATUS_FAILED for p in preds)
+    s.n_stale = sum(p.status not in (STATUS_OK, STATUS_FAILED) for p in preds)
+    t, hr, hf = lift_series(inp, kin)
+    lifted = np.flatnonzero((hr > 0) | (hf > 0))
+    s.max_lift = float(max(hr.max(), hf.max(), 0.0))
+    if lifted.size:
+        i = lifted[0]
+        s.first_lift_off = float(t[i])
+        s.lift_off_edge = 'rear' if hr[i] > 0 else 'front'
+    ok = [p for p in preds if p.status == STATUS_OK]
+    if ok:
+        j = int(np.argmin([p.min_margin for p in ok]))
+        s.min_margin, s.min_margin_time = ok[j].min_margin, ok[j].stamp - inp.t0
+    levels = [r.level for r in risks if _valid(r.level)]
+    s.max_level = RK.NAMES[max(levels)] if levels else 'none valid'
+
+    def first_warning(series: list[tuple[float, int]]) -> float | None:
+        w = [tt for tt, lv in series if RK.WARNING <= lv <= RK.TIPPING]
+        return (w[0] - inp.t0) if w else None
+
+    s.first_warning = first_warning([(r.stamp, r.level) for r in risks])
+    if s.first_lift_off is not None and s.first_warning is not None:
+        s.warning_lead = s.first_lift_off - s.first_warning
+    if inp.live_risk:
+        s.live_first_warning = first_warning(inp.live_risk)
+        if s.first_lift_off is not None and s.live_first_warning is not None:
+            s.live_warning_lead = s.first_lift_off - s.live_first_warning
+        s.live_vs_offline = compare_timelines(inp.live_risk, [(r.stamp, r.level) for r in risks])
+    return s
+
+
+# --- outputs -------------------------------------------------------------------------------
+
+def write_bag(path: Path, overwrite: bool, inp: Inputs, reader: bagio.BagReader,
+              preds: list[PredictionOutcome], risks: list[RiskOutcome], frame: str,
+              with_inputs: bool) -> Path:
+    w = bagio.BagWriter(path, overwrite=overwrite)
+    try:
+        st = w.store
+        live_names = {t.name for t in inp.topics.values() if t.name.lstrip('/') in LIVE}
+        rename = {n: '/live/' + n.lstrip('/') for n in live_names}
+        copied = set()
+        if with_inputs:
+            for _, topic, _ in inp.raw:
+                if topic in copied:
+                    continue
+                copied.add(topic)
+                t = inp.topics[topic]
+                c = t.connection
+                w.add_topic(rename.get(topic, topic), t.msgtype, t.qos, msgdef=c.msgdef.data,
+                            rihs01=c.digest)
+        w.add_topic('/tipover/prediction', LIVE['tipover/prediction'],
+                    [bagio.qos(True, False, 5)])
+        w.add_topic('/tipover/risk', LIVE['tipover/risk'], [bagio.qos(True, True, 1)])
+        w.add_topic('/tipover/command_limits', LIVE['tipover/command_limits'],
+                    [bagio.qos(True, True, 1)])
+        items: list[tuple[int, int, str, Any]] = []
+        if with_inputs:
+            items += [(t_ns, 0, rename.get(topic, topic), raw) for t_ns, topic, raw in inp.raw]
+        wi = 'tipover_msgs/msg/WhatIf'
+        for p in preds:
+            m = CV.fill_prediction(bagio.new_message(st, LIVE['tipover/prediction']), p, frame,
+                                   lambda: bagio.new_message(st, wi))
+            items.append((int(round(p.stamp * 1e9)), 1, '/tipover/prediction',
+                          bagio.serialize(st, m, LIVE['tipover/prediction'])))
+        for r in risks:
+            t_ns = int(round(r.stamp * 1e9))
+            m = CV.fill_risk(bagio.new_message(st, LIVE['tipover/risk']), r, frame)
+            items.append((t_ns, 2, '/tipover/risk', bagio.serialize(st, m, LIVE['tipover/risk'])))
+            m = CV.fill_limits(bagio.new_message(st, LIVE['tipover/command_limits']), r, frame)
+            items.append((t_ns, 3, '/tipover/command_limits',
+                          bagio.serialize(st, m, LIVE['tipover/command_limits'])))
+        items.sort(key=lambda x: (x[0], x[1]))
+        for t_ns, _, topic, raw in items:
+            w.write(topic, t_ns, raw)
+    except BaseException:
+        w.abort()
+        raise
+    return w.close()
+
+
+def write_report(path: Path, overwrite: bool, inp: Inputs, preds: list[PredictionOutcome],
+                 risks: list[RiskOutcome], kin: Any, title: str) -> Path:
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+
+    if path.exists() and not overwrite:
+        raise BagOutputError(f'{path}: already exists (use --overwrite)')
+    t0 = inp.t0
+    to = np.array([o[0] for o in inp.odom]) - t0
+    q = np.array([o[1] for o in inp.odom])
+    _, hr, hf = lift_series(inp, kin)
+    G = CV.GT
+    gt = np.array([g[1] for g in inp.gt if len(g[1]) >= len(CV.GT_FIELDS)]) if inp.gt else None
+    tg = np.array([g[0] for g in inp.gt if len(g[1]) >= len(CV.GT_FIELDS)]) - t0 \
+        if inp.gt else None
+    fig, ax = plt.subplots(7, 1, figsize=(10, 16), sharex=True)
+    ax[0].plot(to, 1e3 * (q[:, 0] - q[0, 0]), label='skid q1 - q1(0)')
+    ax[0].plot(to, 1e3 * (q[:, 1] - q[0, 1]), label='heave q2 - q2(0)')
+    ax[0].set_ylabel('base (mm)')
+    ax[1].plot(to, np.degrees(q[:, 2]), label='pitch q3 (seed: + raises front)')
+    ax[1].set_ylabel('pitch (deg)')
+    ax[2].plot(to, 1e3 * hr, label='rear edge A')
+    ax[2].plot(to, 1e3 * hf, label='front edge B')
+    ax[2].axhline(0.0, color='k', lw=0.8, ls='--', label='undeformed spring line (x0)')
+    ax[2].set_ylabel('edge height - x0 (mm)')
+    if gt is not None and gt.size:
+        ax[3].plot(tg, gt[:, G['ff_rear']] / 1e3, label='rear')
+        ax[3].plot(tg, gt[:, G['ff_front']] / 1e3, label='front')
+        ax[4].plot(tg, gt[:, G['fn_rear']] / 1e3, label='rear')
+        ax[4].plot(tg, gt[:, G['fn_front']] / 1e3, label='front')
+        src = 'sim/ground_truth'
+    else:
+        ok = [p for p in preds if p.status == STATUS_OK and p.normal_force_rear]
+        tp = np.array([p.stamp - t0 for p in ok])
+        if ok:
+            ax[4].plot(tp, [p.normal_force_rear[0] / 1e3 for p in ok], label='rear (model)')
+            ax[4].plot(tp, [p.normal_force_front[0] / 1e3 for p in ok], label='front (model)')
+        ax[3].text(0.5, 0.5, 'no sim/ground_truth in the bag: friction not measured',
+                   transform=ax[3].transAxes, ha='center')
+        src = 'model at the estimated state'
+    ax[3].set_ylabel('friction force (kN)')
+    ax[4].set_ylabel(f'normal force (kN)\n{src}')
+    tr = np.array([r.stamp - t0 for r in risks])
+    lv = np.array([r.level if _valid(r.level) else -1 for r in risks])
+    ax[5].step(tr, lv, where='post', label='offline')
+    if inp.live_risk:
+        ax[5].step([t - t0 for t, _ in inp.live_risk],
+                   [lv_ if _valid(lv_) else -1 for _, lv_ in inp.live_risk], where='post',
+                   ls='--', label='live')
+    ax[5].set_yticks([-1, 0, 1, 2, 3, 4], ['STALE/UNK', 'SAFE', 'CAUTION', 'WARNING', 'DANGER',
+                                           'TIPPING'])
+    ax[5].set_ylabel('risk level')
+    lim = np.array([(r.limits.lo[0], r.limits.hi[0], r.limits.lo[1], r.limits.hi[1])
+                    for r in risks])
+    for k, lab in enumerate(('boom min', 'boom max', 'stick min', 'stick max')):
+        ax[6].step(tr, lim[:, k], where='post', label=lab)
+    ax[6].set_ylabel('command limits')
+    ax[6].set_xlabel('time from bag start (s)')
+    for a in ax:
+        a.grid(alpha=0.3)
+        if a.get_legend_handles_labels()[0]:
+            a.legend(fontsize=7, loc='upper right')
+    ax[0].set_title(title)
+    fig.tight_layout()
+    tmp = path.with_name(f'.{path.name}.partial-{os.getpid()}.png')
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fig.savefig(tmp, dpi=80)
+        os.replace(tmp, path)
+    except OSError as exc:
+        tmp.unlink(missing_ok=True)
+        raise BagOutputError(f'{path}: cannot write report: {exc}') from exc
+    finally:
+        plt.close(fig)
+    return path
+
+
+# --- main ----------------------------------------------------------------------------------
+
+def analyze(args: argparse.Namespace) -> Summary:
+    t_wall = time.perf_counter()
+    log = (lambda s: None) if args.quiet else (
+        lambda s: print(f'[bag_analyze] {s}', file=sys.stderr, flush=True))
+    bag = Path(args.bag)
+    out = Path(args.output) if args.output else bag.with_name(bag.name.rstrip('/') + '_analysis')
+    report = Path(args.report) if args.report else out.with_name(out.name + '.png')
+    for p, skip in ((out, args.no_bag), (report, args.no_report)):
+        if not skip and p.exists() and not args.overwrite:
+            raise BagOutputError(f'{p}: already exists (use --overwrite)')
+    pcfg, wcfg, wrate = load_params(args.params_file)
+    with bagio.BagReader(bag) as reader:
+        log(f'{bag}: {reader.duration:.1f} s, {sum(t.count for t in reader.topics.values())} '
+            'messages')
+        inp = read_inputs(reader, args.namespace, args.skip_invalid,
+                          not args.no_inputs and not args.no_bag, log)
+        t_an = time.perf_counter()
+        preds, workers = run_predictor(inp, pcfg, args.jobs, log)
+        t_first = inp.events[0][0] if inp.events else inp.t0
+        risks = run_warning(preds, wcfg, wrate, t_first, inp.t_end)
+        analysis_time = time.perf_counter() - t_an
+        from tipover_monitor.model import load_machine
+        kin = load_machine(payload=pcfg.payload_prior, friction=pcfg.friction).params.kinematics
+        s = summarize(inp, preds, risks, kin, str(bag), reader.duration)
+        s.workers = workers
+        log(f'{len(preds)} predictions in {analysis_time:.2f} s')
+        if not args.no_bag:
+            s.outputs.append(str(write_bag(out, args.overwrite, inp, reader, preds, risks,
+                                           'base_link', not args.no_inputs)))
+    if not args.no_report:
+        try:
+            s.outputs.append(str(write_report(report, args.overwrite, inp, preds, risks, kin,
+                                              f'{bag.name}: offline analysis')))
+        except BaseException:
+            if not args.no_bag:
+                import shutil
+                shutil.rmtree(out, ignore_errors=True)   # all outputs or none
+            raise
+    s.analysis_time = analysis_time
+    s.wall_time = time.perf_counter() - t_wall
+    s.speedup = s.duration / s.wall_time if s.wall_time > 0 else math.inf
+    if args.json:
+        import json
+        Path(args.json).write_text(json.dumps(s.__dict__, indent=1, default=str))
+    return s
+
+
+def _run(args: argparse.Namespace) -> int:
+    if args.jobs < 0:
+        raise BagUsageError('--jobs must be >= 0')
+    s = analyze(args)
+    print(s.text())
+    return EXIT_OK
+
+
+def main(argv: list[str] | None = None) -> int:
+    return run_tool('bag_analyze', _run, build_parser().parse_args(argv))
+
+
+if __name__ == '__main__':
+    sys.exit(main())
