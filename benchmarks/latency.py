@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import math
 import os
 import signal
 import subprocess
@@ -17,6 +18,8 @@ import sys
 import time
 
 from tipover_monitor import ros_env
+
+ANSWER_TIMEOUT = 1.0  # s
 
 
 def main() -> int:
@@ -79,23 +82,29 @@ def _run(n: int, period: float) -> int:
         k = len(risks)
         t_pub = time.monotonic_ns()
         pub.publish(m)
-        deadline = time.monotonic() + period
+        # wait for the answer (up to ANSWER_TIMEOUT, counted as a miss beyond), and at least
+        # one command period before the next command
+        t_send = time.monotonic()
         got = None
-        while time.monotonic() < deadline:
+        while True:
+            now = time.monotonic()
+            if now - t_send >= period and (got is not None or now - t_send >= ANSWER_TIMEOUT):
+                break
             ex.spin_once(timeout_sec=0.002)
             if got is None:
                 for t, cs in risks[k:]:
                     if cs >= stamp:
                         got = (t - t_pub) * 1e-9
                         break
-        if got is not None:
-            lat.append(got)
+        lat.append(got if got is not None else math.inf)
     dur = time.monotonic() - t_rate0
     arr = np.array(lat) * 1e3
-    print(f'commands {n}, answered {len(lat)}')
-    if len(arr):
+    answered = np.isfinite(arr)
+    print(f'commands {n}, answered within {ANSWER_TIMEOUT:.0f} s: {int(answered.sum())}')
+    if answered.any():  # misses count as infinitely late in the percentiles
         print(f'latency command -> risk: p50 {np.percentile(arr, 50):.1f} ms, '
-              f'p99 {np.percentile(arr, 99):.1f} ms, max {arr.max():.1f} ms')
+              f'p99 {np.percentile(arr, 99):.1f} ms, max {arr[answered].max():.1f} ms '
+              f'(answered), {int((arr > 60).sum())} over 60 ms')
     print(f'rates: prediction {(len(preds) - n_p0) / dur:.1f} Hz, '
           f'risk {(len(risks) - n_r0) / dur:.1f} Hz')
     ex.remove_node(node)

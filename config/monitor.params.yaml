@@ -24,7 +24,7 @@ predictor:
   ros__parameters:
     rate: 20.0               # Hz
     horizon: 3.0             # s
-    dt: 0.002                # s rollout step
+    dt: 0.003                # s rollout step (4 ms and more: > 1 % error on the scenarios)
     payload_prior: 3000.0    # kg estimator seed
     input_timeout: 0.2       # s -> STATUS_STALE_INPUT
     what_if_scales: [0.5, 0.0]

@@ -31,7 +31,10 @@ RUNS = {
     'aggressive': (['scenario:=aggressive'], 'aggressive'),
     'low_friction': (['friction:=low', 'payload:=5000.0', 'initial_boom:=0.9',
                       'initial_stick:=-2.4'], 'pick_and_place'),
+    # 60 s, ~5.5 MB: not a sample bag in bags/, for benchmarks (--out elsewhere)
+    'work_cycle': (['scenario:=work_cycle'], 'work_cycle'),
 }
+SAMPLE_RUNS = ['pick_and_place', 'aggressive', 'low_friction']
 
 
 def node(name: str, params: list[str]) -> list[str]:
@@ -76,7 +79,9 @@ def run(name: str, out: Path, env: dict[str, str], logs: Path) -> int:
         time.sleep(8.0)     # nodes up (numba cache load), recorder subscribed, warning valid
         player = start(node('scenario_player', [f'scenario:={scenario}', 'tail:=2.0']),
                        'player')
-        player.wait(timeout=60)
+        from tipover_monitor.model.scenario import load_scenario
+
+        player.wait(timeout=load_scenario(scenario).duration + 30.0)
         time.sleep(1.0)
         os.killpg(rec.pid, signal.SIGINT)
         rc = rec.wait(timeout=20)
@@ -88,7 +93,7 @@ def run(name: str, out: Path, env: dict[str, str], logs: Path) -> int:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument('runs', nargs='*', default=list(RUNS))
+    ap.add_argument('runs', nargs='*', default=SAMPLE_RUNS)
     ap.add_argument('--out', type=Path, default=ROOT / 'bags')
     a = ap.parse_args()
     a.out.mkdir(parents=True, exist_ok=True)

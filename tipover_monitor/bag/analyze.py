@@ -311,23 +311,31 @@ def run_predictor(inp: Inputs, cfg: PredictorConfig, jobs: int,
     period = 1.0 / cfg.rate
     k = 1
     t_first = inp.events[0][0] if inp.events else inp.t0
+
+    def advance(until: float) -> None:
+        """The node's timers between messages: the rate timer and held-back commands."""
+        nonlocal k
+        while True:
+            t_tick = t_first + k * period
+            t_pend = cycle.pending_time()
+            if min(t_tick, t_pend) > until:
+                return
+            if t_pend <= t_tick:
+                planned.append(cycle.plan(t_pend))
+            else:
+                if cycle.timer_due(t_tick):
+                    planned.append(cycle.plan(t_tick))
+                k += 1
+
     for now, _, kind, payload in inp.events:
-        while t_first + k * period <= now:        # the rate timer, between messages
-            tt = t_first + k * period
-            if cycle.timer_due(tt):
-                planned.append(cycle.plan(tt))
-            k += 1
+        advance(now)
         if kind == 'cmd':
             if cycle.set_command(payload[0], payload[1], payload[2], now):
                 planned.append(cycle.plan(now))
         else:
             stamp, vals = payload
             cycle.add_measurement(kind, stamp, now, *vals)
-    while t_first + k * period <= inp.t_end:
-        tt = t_first + k * period
-        if cycle.timer_due(tt):
-            planned.append(cycle.plan(tt))
-        k += 1
+    advance(inp.t_end)
     todo = [(i, j) for i, j in enumerate(planned) if isinstance(j, RolloutJob)]
     results: list[Any] = list(planned)
     n_jobs = jobs if jobs > 0 else len(os.sched_getaffinity(0))

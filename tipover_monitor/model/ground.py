@@ -58,12 +58,15 @@ def stribeck(v, P):
 @njit(cache=True, error_model='numpy')
 def friction_levers(q3, P):
     """dX/dq3 of the points where friction acts (rear, front): the tyre patches x0 below the
-    edges (virtual_work, no_skid, eq17's slip velocity uses the edges) or the edges."""
-    s3 = math.sin(q3)
+    edges (virtual_work) or the edges themselves (the other ground models)."""
+    return _levers(math.sin(q3), math.cos(q3), P)
+
+
+@njit(cache=True, error_model='numpy')
+def _levers(s3, c3, P):
     lev_a = P[K.BR] * s3
     lev_b = -P[K.BF] * s3
     if int(P[K.GROUND]) == 0:
-        c3 = math.cos(q3)
         lev_a += P[K.X0] * c3
         lev_b += P[K.X0] * c3
     return lev_a, lev_b
@@ -88,7 +91,7 @@ def ground_forces(q, qd, z_r, z_f, P, out):
     hd_a = qd[1] - br * c3 * qd[2]
     hd_b = qd[1] + bf * c3 * qd[2]
     mode = int(P[K.GROUND])
-    lev_a, lev_b = friction_levers(q[2], P)
+    lev_a, lev_b = _levers(s3, c3, P)
     v_a = qd[0] + lev_a * qd[2]
     v_b = qd[0] + lev_b * qd[2]
     fn_r = normal_force(h_a, hd_a, P[K.KR], P[K.CR], x0)

@@ -141,12 +141,22 @@ def ros2_step(x, t, dt, ut, uv, P, x_new, aux, scratch, W):
 
 @njit(cache=True, error_model='numpy')
 def rollout(x0, t0, ut, uv, dt, n_steps, sample_every, P, xs, auxs, summary):
+    """Integrate n_steps of dt from (t0, x0) under the command table (ut, uv); see
+    :func:`rollout_until`, of which this is the full-horizon form."""
+    rollout_until(x0, t0, ut, uv, dt, n_steps, sample_every, P, xs, auxs, summary, False)
+
+
+@njit(cache=True, error_model='numpy')
+def rollout_until(x0, t0, ut, uv, dt, n_steps, sample_every, P, xs, auxs, summary,
+                  stop_on_unload):
     """Integrate n_steps of dt from (t0, x0) under the command table (ut, uv).
 
     Every ``sample_every`` steps (and at step 0) the state goes into ``xs`` and the outputs into
     ``auxs`` (rows = n_steps // sample_every + 1, rows past an early stop are left NaN). The
     stability summary goes into ``summary`` (N_SUMMARY,). Times are relative to t0 except that
-    the command table is looked up at absolute time t0 + t.
+    the command table is looked up at absolute time t0 + t. With ``stop_on_unload`` the run
+    ends (status OK, ``S_T_END`` = that time) at the first step an edge carries no load: what
+    a what-if needs to know is then known, and the minimum margin (0) cannot fall further.
     """
     x = x0.copy()
     x_new = np.empty(18)
@@ -208,7 +218,7 @@ def rollout(x0, t0, ut, uv, dt, n_steps, sample_every, P, xs, auxs, summary):
             for j in range(N_AUX):
                 auxs[r, j] = aux[j]
             summary[S_LAST_ROW] = r
-        if k == n_steps:
+        if k == n_steps or (stop_on_unload and not math.isnan(summary[S_T_UNLOAD])):
             break
         if not _domain_ok(x_new, P):
             summary[S_STATUS] = STATUS_DIVERGED
@@ -226,9 +236,11 @@ def rollout(x0, t0, ut, uv, dt, n_steps, sample_every, P, xs, auxs, summary):
 
 
 @njit(cache=True, error_model='numpy')
-def rollout_batch(x0, t0, ut, uvs, dt, n_steps, P, summaries):
-    """What-if batch: one rollout per command table ``uvs[b]``, summaries only (B, N_SUMMARY)."""
+def rollout_batch(x0, t0, ut, uvs, dt, n_steps, P, summaries, stop_on_unload=False):
+    """What-if batch: one rollout per command table ``uvs[b]``, summaries only (B, N_SUMMARY);
+    ``stop_on_unload`` ends each at its first unloading (see :func:`rollout_until`)."""
     xs = np.empty((1, 18))
     auxs = np.empty((1, N_AUX))
     for b in range(uvs.shape[0]):
-        rollout(x0, t0, ut, uvs[b], dt, n_steps, n_steps + 1, P, xs, auxs, summaries[b])
+        rollout_until(x0, t0, ut, uvs[b], dt, n_steps, n_steps + 1, P, xs, auxs, summaries[b],
+                      stop_on_unload)

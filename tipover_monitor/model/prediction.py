@@ -117,7 +117,10 @@ class Predictor:
     def what_if(self, x0: np.ndarray, u: np.ndarray,
                 variants: list[tuple[int, int, float]]) -> list[WhatIf]:
         """Variants (actuator, direction, scale): the command of ``actuator``, if its sign is
-        ``direction``, multiplied by ``scale``; all rolled out over the horizon in one batch."""
+        ``direction``, multiplied by ``scale``; all rolled out over the horizon in one batch.
+
+        Each rollout ends at its first unloading (then min_margin = 0 and t_unload are final);
+        so ``status`` says 'overturned' only for an overturn before any unloading."""
         x0 = np.ascontiguousarray(x0, dtype=float)
         u = np.clip(np.asarray(u, float), -1, 1)
         # a variant whose direction is not the commanded one leaves the command as it is:
@@ -134,7 +137,8 @@ class Predictor:
             index.append(commands.index(key))
         uvs = np.array(commands, dtype=float).reshape(len(commands), 1, 2)
         out = np.empty((len(commands), IN.N_SUMMARY))
-        IN.rollout_batch(x0, 0.0, self._ut, uvs, self.dt, self.n_steps, self.machine.P, out)
+        IN.rollout_batch(x0, 0.0, self._ut, uvs, self.dt, self.n_steps, self.machine.P, out,
+                         True)
         res = []
         for b, (act, direction, scale) in enumerate(variants):
             s = out[index[b]]

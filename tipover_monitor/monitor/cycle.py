@@ -39,6 +39,9 @@ EDGE_NONE, EDGE_REAR, EDGE_FRONT = 0, 1, 2
 MOVING = 1e-3   # |u| above this counts as a commanded motion
 
 
+COMMAND_CHANGE = 1e-3  # normalized command: smaller changes do not trigger their own cycle
+
+
 @dataclass(frozen=True)
 class PredictorConfig:
     """The predictor node's parameters (same names, defaults and meaning)."""
@@ -46,7 +49,7 @@ class PredictorConfig:
     rate: float = 20.0
     min_period: float = 0.02
     horizon: float = 3.0
-    dt: float = 2e-3
+    dt: float = 3e-3  # s: within 0.5 % of the wheel load / 1 ms lift-off of the 1 ms run
     sample_period: float = 0.05
     payload_prior: float = 3000.0
     payload_rebuild_threshold: float = 100.0
@@ -136,6 +139,7 @@ class PredictorCycle:
         self.u_stamp_ns: int | None = None
         self.u_rx = -math.inf
         self.last_run = -math.inf
+        self.pending = False  # a command arrived within min_period of the last cycle
         self.n_rebuilds = 0
 
     # --- inputs ---------------------------------------------------------------------------
@@ -143,11 +147,31 @@ class PredictorCycle:
         return self.est.add(stream, stamp, now, *values)
 
     def set_command(self, boom: float, stick: float, stamp_ns: int, now: float) -> bool:
-        """Store a validated valve command; True if a cycle should run now (``min_period``)."""
+        """Store a validated valve command; True if a cycle should run now.
+
+        Only a command that differs from the last one (by more than ``COMMAND_CHANGE``) asks
+        for a cycle of its own: at once, or ``min_period`` after the last cycle. A repeated
+        command (an operator holding the stick, a 50 Hz stream) is covered by the rate timer:
+        the predictions already use that command value."""
+        changed = (abs(boom - self.u[0]) > COMMAND_CHANGE
+                   or abs(stick - self.u[1]) > COMMAND_CHANGE)
         self.u[:] = (boom, stick)
         self.u_stamp_ns = int(stamp_ns)
         self.u_rx = now
-        return now - self.last_run >= self.cfg.min_period
+        if not changed:
+            return False
+        due = now - self.last_run >= self.cfg.min_period
+        self.pending = not due
+        return due
+
+    def pending_time(self) -> float:
+        """When a command that arrived too soon after the last cycle gets its own cycle
+        (last cycle + ``min_period``); inf if none is waiting. Without it such a command would
+        wait for the rate timer (up to 1/rate) and the command-to-risk latency tail grows."""
+        return self.last_run + self.cfg.min_period if self.pending else math.inf
+
+    def pending_due(self, now: float) -> bool:
+        return now >= self.pending_time()
 
     def timer_due(self, now: float) -> bool:
         """The node's ``rate`` timer fired: run unless a command-triggered cycle just ran."""
@@ -156,6 +180,7 @@ class PredictorCycle:
     # --- the cycle ------------------------------------------------------------------------
     def plan(self, now: float) -> RolloutJob | PredictionOutcome:
         self.last_run = now
+        self.pending = False
         cfg = self.cfg
         u = self.u.copy() if now - self.u_rx <= cfg.command_timeout else np.zeros(2)
         out = PredictionOutcome(

@@ -25,6 +25,8 @@ from tipover_monitor.nodes._common import (
     sensor_qos,
 )
 
+PENDING_POLL = 0.005  # s: how often a command held back by min_period is checked
+
 
 def make_node():
     from diagnostic_msgs.msg import DiagnosticArray
@@ -84,6 +86,12 @@ def make_node():
                 self.cycle = PredictorCycle(cfg)
             except (MachineFileError, ValueError, KeyError) as exc:
                 raise ConfigError(f'{exc}') from exc
+            from tipover_monitor.model.prediction import warm_up
+
+            # compile (or load from numba's cache) every kernel before the first cycle, so
+            # the first predictions do not overrun
+            self.get_logger().info(f'predictor: kernels ready in '
+                                   f'{warm_up(self.cycle.machine):.2f} s')
             self.cfg = cfg
             self.n_pred = 0
             self.n_fail = 0
@@ -98,6 +106,7 @@ def make_node():
             self.create_subscription(HydraulicState, 'hydraulic_state', self.on_hyd, sensor_qos())
             self.create_subscription(ValveCommand, 'valve_cmd', self.on_cmd, command_qos())
             self.create_timer(1.0 / self.rate, self.on_timer)
+            self.create_timer(PENDING_POLL, self.on_pending)
             self.create_timer(1.0, self.diag)
             self.get_logger().info(f'predictor: horizon {cfg.horizon} s at {self.rate} Hz, '
                                    f'payload prior {cfg.payload_prior:.0f} kg')
@@ -138,6 +147,11 @@ def make_node():
         def on_timer(self) -> None:
             now = self.now()
             if self.cycle.timer_due(now):
+                self.run_once(now)
+
+        def on_pending(self) -> None:
+            now = self.now()
+            if self.cycle.pending_due(now):
                 self.run_once(now)
 
         def run_once(self, now: float) -> None:
