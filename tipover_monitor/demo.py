@@ -116,23 +116,36 @@ def main(argv: list[str] | None = None) -> int:  # noqa: C901
             scen = load_scenario(scen_name)
             run_label = f'{scen_name}{"_limited" if limiter else ""}'
             cur.clear()
-            procs = [_start(_node('simulator', f'scenario:={scen_name}'), logs / 'simulator.log'),
-                     _start(_node('predictor'), logs / 'predictor.log'),
-                     _start(_node('warning'), logs / 'warning.log')]
+            t_run = time.time()  # messages stamped before this belong to the previous run
+            procs = [_start(_node('simulator', f'scenario:={scen_name}'),
+                            _log(logs, run_label, 'simulator')),
+                     _start(_node('predictor'), _log(logs, run_label, 'predictor')),
+                     _start(_node('warning'), _log(logs, run_label, 'warning'))]
             if limiter:
-                procs.append(_start(_node('limiter'), logs / 'limiter.log'))
+                procs.append(_start(_node('limiter'), _log(logs, run_label, 'limiter')))
             try:
+                def fresh(msgs, stamp, t_run: float = t_run) -> bool:  # noqa: ANN001
+                    return any(stamp(m) >= t_run for _, m in msgs)
+
+                def ready() -> bool:
+                    # this run's simulator is publishing, and a risk computed from it is valid
+                    # (messages of the previous run may still sit in the subscription queues)
+                    return (fresh(cur.get('sim/ground_truth', []), lambda m: m.data[GT['t']])
+                            and fresh([(t, m) for t, m in cur.get('tipover/risk', [])
+                                       if m.level not in STALE], _stamp_s))
+
                 end = time.monotonic() + 30
-                while time.monotonic() < end and not any(
-                        m.level not in STALE for _, m in cur.get('tipover/risk', [])):
+                while time.monotonic() < end and not ready():
                     ex.spin_once(timeout_sec=0.05)
+                cur.clear()  # drop what the previous run left in the queues
                 settle = time.monotonic() + (2.5 if limiter else 0.5)
                 while time.monotonic() < settle:
                     ex.spin_once(timeout_sec=0.05)
                 topic = 'operator/valve_cmd' if limiter else 'valve_cmd'
                 t0 = time.monotonic()
                 player = _start(_node('scenario_player', f'scenario:={scen_name}',
-                                      f'topic:={topic}', 'tail:=1.5'), logs / 'player.log')
+                                      f'topic:={topic}', 'tail:=1.5'),
+                                _log(logs, run_label, 'player'))
                 procs.append(player)
                 last_print = 0.0
                 while player.poll() is None and time.monotonic() - t0 < scen.duration + 20:
@@ -166,6 +179,15 @@ def main(argv: list[str] | None = None) -> int:  # noqa: C901
     print(f'\nbag: {bag}\nreport: {png}\noutput folder: {out}  '
           f'({time.monotonic() - t_demo:.0f} s)')
     return 0
+
+
+def _stamp_s(msg) -> float:  # noqa: ANN001
+    return msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+
+
+def _log(logs, run_label: str, name: str):
+    """Per-run log file of a node (kept for every run, not overwritten by the next)."""
+    return logs / f'{run_label}-{name}.log'
 
 
 def _summarise(label, scen, cur, t0, GT):

@@ -12,6 +12,17 @@ from tipover_monitor import conversions as CV
 from tipover_monitor.nodes._common import command_qos, declare, latched_qos, run_node
 
 
+def soft_limit(applied: float, target: float, raw: float, max_cut: float) -> float:
+    """The command to send: ``target`` (the operator command clipped to the limits), except
+    that when the limit cuts a command that was flowing (same sign as the operator's), it
+    falls towards ``target`` by at most ``max_cut`` per call: a soft stop."""
+    clipped = abs(target - raw) > 1e-12
+    if not clipped or abs(target) >= abs(applied) or raw * applied <= 0.0:
+        return target
+    step = min(abs(applied - target), max_cut)
+    return applied - math.copysign(step, applied - target)
+
+
 def make_node():
     from rclpy.node import Node
     from tipover_msgs.msg import CommandLimits, ValveCommand
@@ -24,6 +35,12 @@ def make_node():
                                           hi=10.0)
             self.fail_safe = declare(self, 'fail_safe_limit', 0.2, '|command| cap without '
                                      'fresh limits', lo=0.0, hi=1.0)
+            self.cut_rate = declare(self, 'cut_rate', 3.0, 'Fastest reduction of a limited '
+                                    'command (1/s): a soft stop instead of snapping the spool '
+                                    'shut, whose deceleration transient itself rocks the base',
+                                    lo=0.5, hi=1000.0)
+            self.applied = [0.0, 0.0]
+            self.t_last = None
             self.lim = None
             self.lim_rx = -math.inf
             self.clipping = [False, False]
@@ -56,7 +73,13 @@ def make_node():
                 lo, hi = (m.boom_min, m.stick_min), (m.boom_max, m.stick_max)
                 why = (m.boom_reason, m.stick_reason)
             raw = (msg.boom, msg.stick)
-            out = [min(max(raw[i], lo[i]), hi[i]) for i in (0, 1)]
+            target = [min(max(raw[i], lo[i]), hi[i]) for i in (0, 1)]
+            now = self.now()
+            dt = 0.0 if self.t_last is None else max(0.0, now - self.t_last)
+            self.t_last = now
+            out = [soft_limit(self.applied[i], target[i], raw[i], self.cut_rate * dt)
+                   for i in (0, 1)]
+            self.applied = out
             for i, name in enumerate(('boom', 'stick')):
                 clipped = abs(out[i] - raw[i]) > 1e-9
                 if clipped and not self.clipping[i]:
