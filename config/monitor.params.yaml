@@ -22,7 +22,7 @@ simulator:
 
 predictor:
   ros__parameters:
-    rate: 20.0               # Hz
+    rate: 25.0               # Hz (>= 20 Hz with margin)
     horizon: 3.0             # s
     dt: 0.003                # s rollout step (4 ms and more: > 1 % error on the scenarios)
     payload_prior: 3000.0    # kg estimator seed

@@ -46,7 +46,7 @@ COMMAND_CHANGE = 1e-3  # normalized command: smaller changes do not trigger thei
 class PredictorConfig:
     """The predictor node's parameters (same names, defaults and meaning)."""
 
-    rate: float = 20.0
+    rate: float = 25.0  # Hz: >= 20 Hz with margin (a 20 Hz timer counts 19-21 a second)
     min_period: float = 0.02
     horizon: float = 3.0
     dt: float = 3e-3  # s: within 0.5 % of the wheel load / 1 ms lift-off of the 1 ms run
