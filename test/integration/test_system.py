@@ -183,10 +183,14 @@ def test_measurements_stop_goes_stale(launch_process, probe):
     last_meas = probe.msgs['sim/ground_truth'][-1][0]
     stale = [t for t, m in probe.msgs['tipover/risk'] if t > t_kill and m.level in STALE_LEVELS]
     assert stale, 'warning never went STALE'
-    after = [(round(t - last_meas, 3), m.status) for t, m in probe.msgs['tipover/prediction']
-             if t > last_meas - 0.1]
-    assert stale[0] - last_meas <= 0.5, (f'STALE after {stale[0] - last_meas:.2f} s; '
-                                         f'predictions (t - last measurement, status): {after}')
+    # Measurements stop at the kill (the simulator publishes every 10 ms up to it). The last
+    # ground-truth sample the probe *received* is no reference: the probe's best-effort
+    # subscription may drop the final samples when this process is starved of CPU.
+    after = [(round(t - t_kill, 3), m.status) for t, m in probe.msgs['tipover/prediction']
+             if t > t_kill - 0.1]
+    assert stale[0] - t_kill <= 0.5, (
+        f'STALE {stale[0] - t_kill:.2f} s after the measurements stopped (last received '
+        f'{t_kill - last_meas:.2f} s before); predictions (t - stop, status): {after}')
     assert probe.msgs['tipover/risk'][-1][1].level == TipOverRisk.LEVEL_STALE
     lim = probe.msgs['tipover/command_limits'][-1][1]
     assert lim.boom_max < 1.0 and lim.boom_min > -1.0
