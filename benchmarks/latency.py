@@ -9,10 +9,8 @@ reserved domain (loopback), publishes N step commands at 10 Hz, prints p50/p99 a
 from __future__ import annotations
 
 import argparse
-import contextlib
 import math
 import os
-import signal
 import subprocess
 import sys
 import time
@@ -38,15 +36,7 @@ def main() -> int:
         try:
             return _run(a.n, a.period)
         finally:
-            for p in procs:
-                with contextlib.suppress(ProcessLookupError):
-                    os.killpg(p.pid, signal.SIGINT)
-            for p in procs:
-                try:
-                    p.wait(timeout=5)
-                except subprocess.TimeoutExpired:
-                    os.killpg(p.pid, signal.SIGKILL)
-                    p.wait()
+            ros_env.stop_process_groups(procs)
 
 
 def _run(n: int, period: float) -> int:

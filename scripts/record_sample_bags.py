@@ -13,7 +13,6 @@ after the player's tail. ~25 s per run.
 from __future__ import annotations
 
 import argparse
-import contextlib
 import os
 from pathlib import Path
 import signal
@@ -45,17 +44,7 @@ def node(name: str, params: list[str]) -> list[str]:
 
 
 def stop(procs: list[subprocess.Popen]) -> None:
-    for p in procs:
-        if p.poll() is None:
-            with contextlib.suppress(ProcessLookupError):
-                os.killpg(p.pid, signal.SIGINT)
-    for p in procs:
-        try:
-            p.wait(timeout=8)
-        except subprocess.TimeoutExpired:
-            with contextlib.suppress(ProcessLookupError):
-                os.killpg(p.pid, signal.SIGKILL)
-            p.wait()
+    ros_env.stop_process_groups(procs, grace=8.0)
 
 
 def run(name: str, out: Path, env: dict[str, str], logs: Path) -> int:

@@ -9,12 +9,10 @@ summary table, an MCAP bag and a PNG report in the output folder it prints.
 from __future__ import annotations
 
 import argparse
-import contextlib
 import datetime as dt
 import math
 import os
 from pathlib import Path
-import signal
 import subprocess
 import sys
 import time
@@ -36,17 +34,7 @@ def _start(cmd: list[str], log: Path) -> subprocess.Popen[bytes]:
 
 
 def _stop(procs: list[subprocess.Popen[bytes]]) -> None:
-    for p in procs:
-        if p.poll() is None:
-            with contextlib.suppress(ProcessLookupError):
-                os.killpg(p.pid, signal.SIGINT)
-    for p in procs:
-        try:
-            p.wait(timeout=5.0)
-        except subprocess.TimeoutExpired:
-            with contextlib.suppress(ProcessLookupError):
-                os.killpg(p.pid, signal.SIGKILL)
-            p.wait()
+    ros_env.stop_process_groups(procs)
 
 
 def _node(name: str, *params: str) -> list[str]:

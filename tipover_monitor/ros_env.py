@@ -132,6 +132,26 @@ def reserve_domain_id(first: int | None = None) -> Iterator[int]:
         sock.close()
 
 
+def stop_process_groups(procs: list[subprocess.Popen], grace: float = 5.0) -> bool:
+    """Stop child process groups started with ``start_new_session=True``: SIGINT to each (the
+    ROS 2 nodes shut down cleanly on it), SIGKILL to those still alive after ``grace`` s.
+    Returns True if any had to be killed."""
+    for p in procs:
+        if p.poll() is None:
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(p.pid, signal.SIGINT)
+    killed = False
+    for p in procs:
+        try:
+            p.wait(timeout=grace)
+        except subprocess.TimeoutExpired:
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(p.pid, signal.SIGKILL)
+            p.wait()
+            killed = True
+    return killed
+
+
 def _run(argv: list[str]) -> int:
     domain: int | None = None
     if argv[:1] == ['--domain-id']:
