@@ -24,15 +24,14 @@ import sys
 import time
 from typing import Any
 
-from tipover_monitor import ros_env
 from tipover_monitor.bag import bagio
 from tipover_monitor.bag.errors import (
     EXIT_CODES_HELP,
     EXIT_OK,
     BagError,
-    BagRosError,
     BagTopicError,
 )
+from tipover_monitor.bag.ros_session import ros_node
 
 # The monitor's inputs and outputs, and what the reports use.
 DEFAULT_TOPICS = ('joint_states', 'base_odom', 'hydraulic_state', 'valve_cmd',
@@ -186,81 +185,66 @@ class Recorder:
 
 
 def record(args: argparse.Namespace) -> int:
-    ros_env.ensure_localhost()
-    import rclpy
-    from rclpy.executors import SingleThreadedExecutor
-    from rclpy.signals import SignalHandlerOptions
-
-    stop = {'sig': None}
-
-    def on_signal(signum: int, _frame: Any) -> None:
-        stop['sig'] = signum
-
     writer = bagio.BagWriter(args.output, overwrite=args.overwrite,
                              compress=not args.no_compress)
     try:
-        rclpy.init(args=['bag_record'], signal_handler_options=SignalHandlerOptions.NO)
-    except Exception as exc:
-        writer.abort()
-        raise BagRosError(f'rclpy.init failed: {exc}') from exc
-    old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
-    node = None
-    try:
-        node = rclpy.create_node('bag_record')
-        ex = SingleThreadedExecutor()
-        ex.add_node(node)
-        rec = Recorder(node, writer, None if args.all else (args.topics or list(DEFAULT_TOPICS)),
-                       args.qos_depth)
-        t0 = time.monotonic()
-        next_discovery = next_progress = t0
-        while stop['sig'] is None:
-            now = time.monotonic()
-            if args.duration is not None and now - t0 >= args.duration:
-                break
-            if now >= next_discovery:
-                rec.discover()
-                next_discovery = now + (0.1 if now - t0 < 2.0 else 0.5)
-            if args.progress > 0 and now >= next_progress:
-                if now > t0:
-                    rec.log(rec.progress(now - t0))
-                next_progress = now + args.progress
-            ex.spin_once(timeout_sec=0.02)
-        # drain what is already queued (a few ms) so the last samples are kept
-        end = time.monotonic() + 0.05
-        while time.monotonic() < end:
-            ex.spin_once(timeout_sec=0.0)
-        elapsed = time.monotonic() - t0
-        missing = [t for t in (rec.wanted or []) if t not in rec.subs]
-        if not rec.subs:
-            writer.abort()
-            raise BagTopicError(f'{args.output}: nothing recorded: none of the topics '
-                                f'{", ".join(rec.wanted or ["(all)"])} had a publisher '
-                                f'within {elapsed:.1f} s (check ROS_DOMAIN_ID)')
-        if args.require and missing:
-            writer.abort()
-            raise BagTopicError(f'{args.output}: required topics never appeared: '
-                                f'{", ".join(missing)}')
-        path = writer.close()
-        rec.log(rec.progress(elapsed))
-        why = f' (signal {signal.Signals(stop["sig"]).name})' if stop['sig'] else ''
-        print(f'[bag_record] wrote {path}: {sum(writer.counts.values())} messages on '
-              f'{len(writer.counts)} topics in {elapsed:.1f} s{why}', file=sys.stderr)
-        if rec.reencoded:
-            print(f'[bag_record] re-encoded without Fast-CDR empty-sequence padding: '
-                  f'{rec.reencoded}', file=sys.stderr)
-        if missing:
-            print(f'[bag_record] never appeared: {", ".join(missing)}', file=sys.stderr)
-        return EXIT_OK
+        with ros_node('bag_record') as (node, stop):
+            return _record(args, node, stop, writer)
     except BaseException:
         if not writer.closed:
             writer.abort()
         raise
-    finally:
-        for s, h in old.items():
-            signal.signal(s, h)
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+
+
+def _record(args: argparse.Namespace, node: Any, stop: dict[str, int | None],
+            writer: bagio.BagWriter) -> int:
+    """Record until a signal, --duration, or the end; the bag is closed or left to abort."""
+    from rclpy.executors import SingleThreadedExecutor
+
+    ex = SingleThreadedExecutor()
+    ex.add_node(node)
+    rec = Recorder(node, writer, None if args.all else (args.topics or list(DEFAULT_TOPICS)),
+                   args.qos_depth)
+    t0 = time.monotonic()
+    next_discovery = next_progress = t0
+    while stop['sig'] is None:
+        now = time.monotonic()
+        if args.duration is not None and now - t0 >= args.duration:
+            break
+        if now >= next_discovery:
+            rec.discover()
+            next_discovery = now + (0.1 if now - t0 < 2.0 else 0.5)
+        if args.progress > 0 and now >= next_progress:
+            if now > t0:
+                rec.log(rec.progress(now - t0))
+            next_progress = now + args.progress
+        ex.spin_once(timeout_sec=0.02)
+    # drain what is already queued (a few ms) so the last samples are kept
+    end = time.monotonic() + 0.05
+    while time.monotonic() < end:
+        ex.spin_once(timeout_sec=0.0)
+    elapsed = time.monotonic() - t0
+    missing = [t for t in (rec.wanted or []) if t not in rec.subs]
+    if not rec.subs:
+        writer.abort()
+        raise BagTopicError(f'{args.output}: nothing recorded: none of the topics '
+                            f'{", ".join(rec.wanted or ["(all)"])} had a publisher '
+                            f'within {elapsed:.1f} s (check ROS_DOMAIN_ID)')
+    if args.require and missing:
+        writer.abort()
+        raise BagTopicError(f'{args.output}: required topics never appeared: '
+                            f'{", ".join(missing)}')
+    path = writer.close()
+    rec.log(rec.progress(elapsed))
+    why = f' (signal {signal.Signals(stop["sig"]).name})' if stop['sig'] else ''
+    print(f'[bag_record] wrote {path}: {sum(writer.counts.values())} messages on '
+          f'{len(writer.counts)} topics in {elapsed:.1f} s{why}', file=sys.stderr)
+    if rec.reencoded:
+        print(f'[bag_record] re-encoded without Fast-CDR empty-sequence padding: '
+              f'{rec.reencoded}', file=sys.stderr)
+    if missing:
+        print(f'[bag_record] never appeared: {", ".join(missing)}', file=sys.stderr)
+    return EXIT_OK
 
 
 def run_tool(name: str, fn: Any, args: argparse.Namespace) -> int:

@@ -30,11 +30,11 @@ from tipover_monitor.bag.errors import (
     EXIT_CODES_HELP,
     EXIT_INTERRUPTED,
     EXIT_OK,
-    BagRosError,
     BagTopicError,
     BagUsageError,
 )
 from tipover_monitor.bag.record import absolute, run_tool
+from tipover_monitor.bag.ros_session import ros_node
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -140,23 +140,9 @@ def replay(args: argparse.Namespace) -> int:  # noqa: C901 - one loop
         if reader.duration < args.start_offset:
             raise BagUsageError(f'--start-offset {args.start_offset} s is beyond the end of '
                                 f'{reader.path} ({reader.duration:.2f} s)')
-        import rclpy
-        from rclpy.signals import SignalHandlerOptions
         from rosgraph_msgs.msg import Clock
 
-        stop = {'sig': None}
-
-        def on_signal(signum: int, _frame: Any) -> None:
-            stop['sig'] = signum
-
-        try:
-            rclpy.init(args=['bag_replay'], signal_handler_options=SignalHandlerOptions.NO)
-        except Exception as exc:
-            raise BagRosError(f'rclpy.init failed: {exc}') from exc
-        old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
-        node = None
-        try:
-            node = rclpy.create_node('bag_replay')
+        with ros_node('bag_replay') as (node, stop):
             pubs = {}
             for t in sel:
                 out = remaps.get(absolute(t.name), absolute(t.name))
@@ -224,12 +210,6 @@ def replay(args: argparse.Namespace) -> int:  # noqa: C901 - one loop
             # give reliable subscribers a moment to take the last messages
             time.sleep(0.2)
             return EXIT_OK
-        finally:
-            for s, h in old.items():
-                signal.signal(s, h)
-            if node is not None:
-                node.destroy_node()
-            rclpy.try_shutdown()
 
 
 def main(argv: list[str] | None = None) -> int:

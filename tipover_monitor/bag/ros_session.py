@@ -1,0 +1,44 @@
+# SPDX-License-Identifier: Apache-2.0
+"""The DDS side of the bag tools: rclpy with our own SIGINT/SIGTERM handling, one node."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+import contextlib
+import signal
+from typing import Any
+
+from tipover_monitor import ros_env
+from tipover_monitor.bag.errors import BagRosError
+
+
+@contextlib.contextmanager
+def ros_node(name: str) -> Iterator[tuple[Any, dict[str, int | None]]]:
+    """Yield ``(node, stop)``: a node on a loopback-only rclpy context whose SIGINT/SIGTERM
+    only set ``stop['sig']`` (so the tool can finish its bag cleanly). On exit the signal
+    handlers are restored, the node destroyed and rclpy shut down. An rclpy start-up failure
+    raises :class:`BagRosError`."""
+    ros_env.ensure_localhost()
+    import rclpy
+    from rclpy.signals import SignalHandlerOptions
+
+    stop: dict[str, int | None] = {'sig': None}
+
+    def on_signal(signum: int, _frame: Any) -> None:
+        stop['sig'] = signum
+
+    try:
+        rclpy.init(args=[name], signal_handler_options=SignalHandlerOptions.NO)
+    except Exception as exc:
+        raise BagRosError(f'rclpy.init failed: {exc}') from exc
+    old = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+    node = None
+    try:
+        node = rclpy.create_node(name)
+        yield node, stop
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
