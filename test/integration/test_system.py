@@ -192,6 +192,9 @@ def test_measurements_stop_goes_stale(launch_process, probe):
         f'STALE {stale[0] - t_kill:.2f} s after the measurements stopped (last received '
         f'{t_kill - last_meas:.2f} s before); predictions (t - stop, status): {after}')
     assert probe.msgs['tipover/risk'][-1][1].level == TipOverRisk.LEVEL_STALE
+    # the limits go out right after the risk, on their own topic: wait for them (bounded)
+    probe.wait_for(lambda: probe.msgs['tipover/command_limits'][-1][1].level in STALE_LEVELS,
+                   1.0)
     lim = probe.msgs['tipover/command_limits'][-1][1]
     assert lim.boom_max < 1.0 and lim.boom_min > -1.0
 
