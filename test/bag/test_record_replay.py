@@ -55,6 +55,9 @@ def test_replay_rate_clock_remap_selection(launch_process, tmp_path):
         dur = r.duration
         ts = [t_ns for _, t_ns, _ in r.messages([r.topics['/joint_states']])]
         js_span = (ts[-1] - ts[0]) * 1e-9
+        jt = r.topics['/joint_states']
+        stamps = [(m := r.decode(jt, raw)).header.stamp.sec * 10**9 + m.header.stamp.nanosec
+                  for _, _, raw in r.messages([jt])]
     p = Probe('replay_probe')
     try:
         p.record('js2', JointState)
@@ -62,13 +65,15 @@ def test_replay_rate_clock_remap_selection(launch_process, tmp_path):
         p.record('/clock', Clock, 'command')
         p.record('base_odom', JointState)           # not selected: must stay silent
         proc = launch_process([PY, '-m', 'tipover_monitor.bag.replay', str(bag), '--rate', '2',
-                               '--clock', '--delay', '2.0', '--topics', 'joint_states',
+                               '--clock', '--delay', '3.0', '--topics', 'joint_states',
                                'valve_cmd', '--remap', 'joint_states:=js2'], name='replay')
         ok = p.wait_for(lambda: proc.poll() is not None, 30.0)
         assert ok and proc.returncode == 0, launch_process.log_of(proc)
         p.spin_for(0.3)
         js = p.msgs['js2']
-        assert len(js) >= 0.98 * want_js, (len(js), want_js)
+        got = {m.header.stamp.sec * 10**9 + m.header.stamp.nanosec for _, m in js}
+        missed = [i for i, s in enumerate(stamps) if s not in got]
+        assert len(js) >= 0.98 * want_js, (len(js), want_js, 'missed bag indices', missed)
         assert len(p.msgs['valve_cmd']) == want_cmd
         assert not p.msgs['base_odom']
         span = js[-1][0] - js[0][0]

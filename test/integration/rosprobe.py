@@ -24,8 +24,16 @@ class Probe:
         self.msgs: dict[str, list[tuple[float, Any]]] = {}
         self.pubs: dict[str, Any] = {}
 
-    def record(self, topic: str, msg_type: Any, qos: str = 'sensor') -> None:
-        q = {'sensor': sensor_qos(), 'latched': latched_qos(), 'command': command_qos()}[qos]
+    def record(self, topic: str, msg_type: Any, qos: str = 'sensor', depth: int = 1000) -> None:
+        """Record ``topic`` with the node-side QoS ``qos`` but a deep reader history: the
+        probe is spun from the test thread, which a loaded 2-core machine can hold up for
+        longer than a depth-5 sensor queue lasts at 200 Hz; counts then measure the
+        publisher, not the probe."""
+        from rclpy.qos import QoSProfile
+
+        base = {'sensor': sensor_qos(), 'latched': latched_qos(), 'command': command_qos()}[qos]
+        q = QoSProfile(history=base.history, depth=max(depth, base.depth),
+                       reliability=base.reliability, durability=base.durability)
         self.msgs[topic] = []
         self.node.create_subscription(
             msg_type, topic, lambda m, t=topic: self.msgs[t].append((time.monotonic(), m)), q)
