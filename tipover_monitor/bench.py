@@ -39,7 +39,6 @@ import tempfile
 import time
 from typing import Any
 
-from numba import njit
 import numpy as np
 
 from tipover_monitor.model import Machine, load_machine
@@ -47,6 +46,7 @@ from tipover_monitor.model import ground as GR
 from tipover_monitor.model import hydraulics as HY
 from tipover_monitor.model import integrator as IN
 from tipover_monitor.model import packing as K
+from tipover_monitor.model._jit import kernel
 from tipover_monitor.model.equilibrium import rest_state
 from tipover_monitor.model.planar_dynamics import mcg, solve_spd
 from tipover_monitor.model.prediction import Predictor
@@ -206,7 +206,7 @@ def bench_compile(x0: np.ndarray, u: np.ndarray) -> dict[str, Any]:
 
 
 # -- 2. RHS cost -------------------------------------------------------------------------------
-@njit(cache=True)
+@kernel
 def _loop_rhs(x: np.ndarray, u: np.ndarray, P: np.ndarray, xd: np.ndarray, jd: np.ndarray,
               aux: np.ndarray, W: np.ndarray, n: int) -> float:
     acc = 0.0
@@ -219,34 +219,35 @@ def _loop_rhs(x: np.ndarray, u: np.ndarray, P: np.ndarray, xd: np.ndarray, jd: n
     return acc
 
 
-@njit(cache=True)
+@kernel
 def _loop_mcg(x: np.ndarray, P: np.ndarray, W: tuple, n: int) -> float:
     acc = 0.0
-    q, qd = W[6][0], W[6][1]
-    q[:] = x[0:5]
-    qd[:] = x[5:10]
+    q, qd, C = W[11], W[12], W[5]
+    for j in range(5):
+        q[j] = x[j]
+        qd[j] = x[5 + j]
     v = x[9]
     for i in range(n):
         qd[4] = v + (i & 1) * 1e-12
-        mcg(q, qd, P, W[0], W[1], W[2], W[5][0], W[5][1])
-        acc += W[5][0, 4]
+        mcg(q, qd, P, W[0], W[1], W[2], C, W[6])
+        acc += C[4]
     x[9] = v
     return acc
 
 
-@njit(cache=True)
-def _loop_ground(x: np.ndarray, P: np.ndarray, out: np.ndarray, n: int) -> float:
+@kernel
+def _loop_ground(x: np.ndarray, q: np.ndarray, qd: np.ndarray, P: np.ndarray,
+                 out: np.ndarray, n: int) -> float:
     acc = 0.0
-    v = x[5]
+    v = qd[0]
     for i in range(n):
-        x[5] = v + (i & 1) * 1e-12
-        GR.ground_forces(x[0:5], x[5:10], x[10], x[11], P, out)
+        qd[0] = v + (i & 1) * 1e-12
+        GR.ground_forces(q, qd, x[10], x[11], P, out)
         acc += out[GR.FF_R]
-    x[5] = v
     return acc
 
 
-@njit(cache=True)
+@kernel
 def _loop_hyd(x: np.ndarray, P: np.ndarray, hb: np.ndarray, hs: np.ndarray, n: int) -> float:
     acc = 0.0
     v = x[8]
@@ -261,7 +262,7 @@ def _loop_hyd(x: np.ndarray, P: np.ndarray, hb: np.ndarray, hs: np.ndarray, n: i
     return acc
 
 
-@njit(cache=True)
+@kernel
 def _loop_solve(M: np.ndarray, b: np.ndarray, out: np.ndarray, L: np.ndarray, y: np.ndarray,
                 n: int) -> float:
     acc = 0.0
@@ -274,15 +275,14 @@ def _loop_solve(M: np.ndarray, b: np.ndarray, out: np.ndarray, L: np.ndarray, y:
     return acc
 
 
-@njit(cache=True)
+@kernel
 def _loop_step(x: np.ndarray, dt: float, ut: np.ndarray, uv: np.ndarray, P: np.ndarray,
-               x_new: np.ndarray, aux: np.ndarray, scratch: np.ndarray, W: np.ndarray,
-               n: int) -> float:
+               x_new: np.ndarray, aux: np.ndarray, S: tuple, n: int) -> float:
     acc = 0.0
     v = x[9]
     for i in range(n):
         x[9] = v + (i & 1) * 1e-12
-        IN.ros2_step(x, 0.0, dt, ut, uv, P, x_new, aux, scratch, W)
+        IN.ros2_step(x, 0.0, dt, ut, uv, P, x_new, aux, S)
         acc += x_new[9]
     x[9] = v
     return acc
@@ -311,15 +311,16 @@ def bench_rhs(machine: Machine, x: np.ndarray, u: np.ndarray, n: int,
     b = np.ones(5)
     sol, L, y = np.empty(5), np.empty((5, 5)), np.empty(5)
     ut, uv = np.zeros(1), np.ascontiguousarray(u.reshape(1, 2))
-    x_new, scratch = np.empty(18), np.empty(110 + N_AUX)
+    x_new, S = np.empty(18), IN.make_step_work()
     loops: dict[str, Callable[[int], float]] = {
         'rhs': lambda k: _loop_rhs(x, u, P, xd, jd, aux, W, k),
         'mcg (M, C, G)': lambda k: _loop_mcg(x, P, W, k),
-        'ground (contact + LuGre)': lambda k: _loop_ground(x, P, g_out, k),
+        'ground (contact + LuGre)': lambda k: _loop_ground(x, x[0:5].copy(), x[5:10].copy(),
+                                                            P, g_out, k),
         'hydraulics (2 cylinders)': lambda k: _loop_hyd(x, P, hb, hs, k),
         'solve_spd (5x5 Cholesky)': lambda k: _loop_solve(M, b, sol, L, y, k),
-        'ros2_step dt=2ms (2 rhs)': lambda k: _loop_step(x, 2e-3, ut, uv, P, x_new, aux,
-                                                         scratch, W, k),
+        'ros2_step dt=2ms (2 rhs)': lambda k: _loop_step(x, 2e-3, ut, uv, P, x_new, aux, S,
+                                                         k),
     }
     out: dict[str, Any] = {}
     for name, loop in loops.items():

@@ -36,9 +36,8 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
 from . import packing as K
+from ._jit import kernel
 
 # output slots of :func:`ground_forces`
 FN_R, FN_F, FF_R, FF_F, ZD_R, ZD_F, H_A, H_B, V_A, V_B, JZ_R, JZ_F = range(12)
@@ -46,7 +45,7 @@ TAU0 = 12
 N_GA = 17
 
 
-@njit(cache=True, error_model='numpy')
+@kernel
 def stribeck(v, P):
     """eta(v) of eq. (3)/(15): mu_c + (mu_s - mu_c) exp(-|v/v_s|^alpha)."""
     r = abs(v / P[K.VS])
@@ -55,14 +54,14 @@ def stribeck(v, P):
     return P[K.MUC] + (P[K.MUS] - P[K.MUC]) * math.exp(-e)
 
 
-@njit(cache=True, error_model='numpy')
+@kernel
 def friction_levers(q3, P):
     """dX/dq3 of the points where friction acts (rear, front): the tyre patches x0 below the
     edges (virtual_work) or the edges themselves (the other ground models)."""
     return _levers(math.sin(q3), math.cos(q3), P)
 
 
-@njit(cache=True, error_model='numpy')
+@kernel
 def _levers(s3, c3, P):
     lev_a = P[K.BR] * s3
     lev_b = -P[K.BF] * s3
@@ -72,7 +71,7 @@ def _levers(s3, c3, P):
     return lev_a, lev_b
 
 
-@njit(cache=True, error_model='numpy')
+@kernel
 def normal_force(h, hd, k, c, x0):
     """Unilateral Kelvin-Voigt force, eq. (9)/(10): 0 when lifted (h >= x0), never pulling."""
     if h >= x0:
@@ -81,7 +80,7 @@ def normal_force(h, hd, k, c, x0):
     return f if f > 0.0 else 0.0
 
 
-@njit(cache=True, error_model='numpy')
+@kernel
 def ground_forces(q, qd, z_r, z_f, P, out):
     """Contact and friction forces and tau_ext into ``out`` (N_GA,); see the slot constants."""
     s3, c3 = math.sin(q[2]), math.cos(q[2])

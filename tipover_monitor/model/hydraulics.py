@@ -27,9 +27,8 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
-
 from . import packing as K
+from ._jit import kernel
 
 # output slots of :func:`cylinder_rates`
 F_CYL, TAU, PD_H, PD_R, J_H, J_R, LEN, LEN_D, Q_H, Q_R = range(10)
@@ -38,20 +37,20 @@ V_COULOMB = 0.01  # m/s, tanh width of the seal Coulomb friction
 P_VAPOUR = -0.09e6  # Pa gauge: chamber pressures are gauge; oil cavitates near full vacuum
 
 
-@njit(cache=True, error_model='numpy')
+@kernel
 def sqrt_r(x, d):
     """Signed square root with a laminar region of width d (Pa)."""
     return x / math.sqrt(math.sqrt(x * x + d * d))
 
 
-@njit(cache=True, error_model='numpy')
+@kernel
 def sqrt_r_prime(x, d):
     """d sqrt_r / dx."""
     r = x * x + d * d
     return (0.5 * x * x + d * d) / (r * math.sqrt(math.sqrt(r)))
 
 
-@njit(cache=True, error_model='numpy')
+@kernel
 def cylinder_length(theta, P, off):
     """Pin-to-pin length L (m) and dL/dtheta (m/rad) at joint angle theta (rad)."""
     c, s = math.cos(theta), math.sin(theta)
@@ -62,7 +61,7 @@ def cylinder_length(theta, P, off):
     return length, (-ry * dx + rx * dy) / length
 
 
-@njit(cache=True, error_model='numpy')
+@kernel
 def opening(s, P, off):
     """Signed valve opening e in [-1, 1] (+ = extend) from the spool position s."""
     db = P[K.DEADBAND]
@@ -73,13 +72,13 @@ def opening(s, P, off):
     return math.copysign(a, s) * P[off + K.SIGN]
 
 
-@njit(cache=True, error_model='numpy')
+@kernel
 def meter_in_demand(s, P, off):
     """Flow (m^3/s) the spool asks of the pump at the LS margin."""
     return P[off + K.QMAX] * abs(opening(s, P, off))
 
 
-@njit(cache=True, error_model='numpy')
+@kernel
 def _spool_flows(p_in, p_out, k_in, k_out, P):
     """Flows into the meter-in chamber and into the meter-out chamber (negative: out to
     tank), each with its derivative with respect to that chamber's own pressure."""
@@ -97,7 +96,7 @@ def _spool_flows(p_in, p_out, k_in, k_out, P):
     return q_in, j_in, q_out, j_out
 
 
-@njit(cache=True, error_model='numpy')
+@kernel
 def cylinder_rates(theta, thetad, s, p_h, p_r, k_share, P, off, out):
     """Force, joint torque, chamber pressure rates (+ their self-derivatives) into ``out``."""
     length, dl = cylinder_length(theta, P, off)

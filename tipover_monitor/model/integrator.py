@@ -28,6 +28,7 @@ import numpy as np
 
 from . import ground as GR
 from . import packing as K
+from ._jit import kernel
 from .planar_dynamics import body_points
 from .rhs import AUX_G, N_AUX, make_work_nb, rhs
 
@@ -47,7 +48,7 @@ EDGE_REAR = 1
 EDGE_FRONT = 2
 
 
-@njit(cache=True, error_model='numpy')
+@kernel
 def command_at(t, ut, uv, out):
     """Valve command at time t: linear interpolation of the table (ut, uv), held at the ends."""
     n = ut.shape[0]
@@ -69,7 +70,7 @@ def command_at(t, ut, uv, out):
     out[1] = uv[lo, 1] + w * (uv[hi, 1] - uv[lo, 1])
 
 
-@njit(cache=True, error_model='numpy')
+@kernel
 def load_margin(fn_r, fn_f):
     """Normalized load-transfer margin: min(Fn) / mean(Fn); 1 even, 0 an edge unloaded."""
     s = fn_r + fn_f
@@ -78,7 +79,7 @@ def load_margin(fn_r, fn_f):
     return 2.0 * min(fn_r, fn_f) / s
 
 
-@njit(cache=True, error_model='numpy')
+@kernel
 def _domain_ok(x, P):
     for i in range(18):
         if not math.isfinite(x[i]):
@@ -93,7 +94,7 @@ def _domain_ok(x, P):
     return True
 
 
-@njit(cache=True, error_model='numpy')
+@kernel
 def _overturned(x, P, pts):
     if abs(x[2]) > OVERTURN_PITCH:
         return True
@@ -112,17 +113,24 @@ def _overturned(x, P, pts):
     return False
 
 
-@njit(cache=True, error_model='numpy')
-def ros2_step(x, t, dt, ut, uv, P, x_new, aux, scratch, W):
-    """One ROS2 step from (t, x) into x_new; ``aux`` holds the outputs at (t, x). -> ok."""
-    u = scratch[0:2]
-    f1 = scratch[2:20]
-    jd = scratch[20:38]
-    k1 = scratch[38:56]
-    x1 = scratch[56:74]
-    f2 = scratch[74:92]
-    jd2 = scratch[92:110]
-    aux2 = scratch[110:110 + N_AUX]
+def make_step_work() -> tuple:
+    """Scratch for :func:`ros2_step`: separate exactly sized arrays (no views in the hot
+    path): u (2,), f1, jd, k1, x1, f2, jd2 (18,), aux2 (N_AUX,), then the rhs scratch."""
+    return make_step_work_nb()
+
+
+@njit(cache=True)
+def make_step_work_nb():
+    """:func:`make_step_work` for compiled callers."""
+    return (np.zeros(2), np.zeros(18), np.zeros(18), np.zeros(18), np.zeros(18), np.zeros(18),
+            np.zeros(18), np.zeros(N_AUX), make_work_nb())
+
+
+@kernel
+def ros2_step(x, t, dt, ut, uv, P, x_new, aux, S):
+    """One ROS2 step from (t, x) into x_new; ``aux`` holds the outputs at (t, x); ``S`` is
+    scratch from :func:`make_step_work`. -> ok."""
+    u, f1, jd, k1, x1, f2, jd2, aux2, W = S[0], S[1], S[2], S[3], S[4], S[5], S[6], S[7], S[8]
     command_at(t, ut, uv, u)
     if not rhs(x, u, P, f1, jd, aux, W):
         return False
@@ -158,12 +166,15 @@ def rollout_until(x0, t0, ut, uv, dt, n_steps, sample_every, P, xs, auxs, summar
     ends (status OK, ``S_T_END`` = that time) at the first step an edge carries no load: what
     a what-if needs to know is then known, and the minimum margin (0) cannot fall further.
     """
-    x = x0.copy()
-    x_new = np.empty(18)
-    aux = np.empty(N_AUX)
-    scratch = np.empty(110 + N_AUX)
-    pts = np.empty((7, 2))
-    W = make_work_nb()
+    _rollout_loop(x0.copy(), np.empty(18), np.empty(N_AUX), make_step_work_nb(),
+                  np.empty((7, 2)), t0, ut, uv, dt, n_steps, sample_every, P, xs, auxs, summary,
+                  stop_on_unload)
+
+
+@kernel
+def _rollout_loop(x, x_new, aux, S, pts, t0, ut, uv, dt, n_steps, sample_every, P, xs, auxs,
+                  summary, stop_on_unload):
+    """:func:`rollout_until` on preallocated scratch (x holds x0 and is overwritten)."""
     for i in range(xs.shape[0]):
         for j in range(18):
             xs[i, j] = np.nan
@@ -185,11 +196,10 @@ def rollout_until(x0, t0, ut, uv, dt, n_steps, sample_every, P, xs, auxs, summar
     k = 0
     while True:
         t = k * dt
-        ok = ros2_step(x, t0 + t, dt, ut, uv, P, x_new, aux, scratch, W) if k < n_steps else True
+        ok = ros2_step(x, t0 + t, dt, ut, uv, P, x_new, aux, S) if k < n_steps else True
         if k == n_steps:  # outputs at the final state
-            u = scratch[0:2]
-            command_at(t0 + t, ut, uv, u)
-            ok = rhs(x, u, P, scratch[2:20], scratch[20:38], aux, W)
+            command_at(t0 + t, ut, uv, S[0])
+            ok = rhs(x, S[0], P, S[1], S[2], aux, S[8])
         if not ok:
             summary[S_STATUS] = STATUS_DIVERGED
             break

@@ -19,13 +19,13 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
 import numpy as np
 
 from . import packing as K
+from ._jit import kernel
 
 
-@njit(cache=True, error_model='numpy')
+@kernel
 def body_points(q, P, pts):
     """Planar points (X fwd, Y up), rows: G, O3 (boom foot), O4 (stick pivot), O5 (grapple),
     CoG of base, boom, stick+payload. ``pts`` is (7, 2)."""
@@ -53,7 +53,7 @@ def body_points(q, P, pts):
     pts[6, 1] = o5y + P[K.C5X] * s5 + P[K.C5Y] * c5
 
 
-@njit(cache=True, error_model='numpy')
+@kernel
 def body_jacobian(b, pts, J):
     """CoG Jacobian of body b (0 base, 1 boom, 2 stick): J (3, 5) rows X, Y, angle."""
     px, py = pts[4 + b, 0], pts[4 + b, 1]
@@ -69,7 +69,7 @@ def body_jacobian(b, pts, J):
         J[2, 2 + k] = 1.0
 
 
-@njit(cache=True, error_model='numpy')
+@kernel
 def mcg(q, qd, P, pts, J, M, C, G):
     """Fill M (5, 5), C (5,), G (5,) of eq. (4) at (q, qd); pts (7, 2) is filled with
     :func:`body_points`, J is unused scratch (kept for the call signature).
@@ -139,7 +139,7 @@ def mcg(q, qd, P, pts, J, M, C, G):
     G[4] = g * m5 * c5x
 
 
-@njit(cache=True, error_model='numpy')
+@kernel
 def potential_energy(q, P, pts):
     """V = sum_b m_b g Y_b (zero at the frame-0 origin height), J."""
     body_points(q, P, pts)
@@ -176,7 +176,7 @@ def coriolis_matrix(q: np.ndarray, qd: np.ndarray, P: np.ndarray) -> np.ndarray:
     return N
 
 
-@njit(cache=True, error_model='numpy')
+@kernel
 def solve_spd(A, b, n, x, L, y):
     """Solve A x = b for the leading n x n block of SPD A by Cholesky; L (5, 5), y (5,) scratch.
 

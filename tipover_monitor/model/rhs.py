@@ -17,6 +17,7 @@ import numpy as np
 from . import ground as GR
 from . import hydraulics as HY
 from . import packing as K
+from ._jit import kernel
 from .planar_dynamics import mcg, solve_spd
 
 AUX_G = 0
@@ -24,53 +25,42 @@ AUX_HB = GR.N_GA
 AUX_HS = AUX_HB + HY.N_HY
 AUX_QDD = AUX_HS + HY.N_HY
 N_AUX = AUX_QDD + 5
-N_WORK = 7  # scratch blocks, see make_work()
+N_WORK = 16  # scratch arrays, see make_work()
 
 
 def make_work() -> tuple:
-    """Scratch for :func:`rhs`: a tuple of separate C-contiguous (7, 5) arrays (numba compiles
-    those to far faster code than views into one big array): 0 points, 1 Jacobian, 2 M,
-    3 reduced M, 4 Cholesky factor, 5 vectors C/G/b/y/bs/xs, 6 q/qd copies."""
+    """Scratch for :func:`rhs`: a tuple of separate, exactly sized C-contiguous arrays, so the
+    hot path takes no views (each view costs a reference-count round trip): 0 points (7, 2),
+    1 Jacobian (3, 5), 2 M, 3 reduced M, 4 Cholesky factor (5, 5), 5-10 the vectors C, G, b,
+    y, bs, qdd (5,), 11-12 q, qd (5,), 13 ground outputs (N_GA,), 14-15 boom and stick
+    hydraulics (N_HY,)."""
     return make_work_nb()
 
 
 @njit(cache=True)
 def make_work_nb():
     """:func:`make_work` for compiled callers."""
-    return (np.zeros((7, 5)), np.zeros((7, 5)), np.zeros((7, 5)), np.zeros((7, 5)),
-            np.zeros((7, 5)), np.zeros((7, 5)), np.zeros((7, 5)))
+    return (np.zeros((7, 2)), np.zeros((3, 5)), np.zeros((5, 5)), np.zeros((5, 5)),
+            np.zeros((5, 5)), np.zeros(5), np.zeros(5), np.zeros(5), np.zeros(5), np.zeros(5),
+            np.zeros(5), np.zeros(5), np.zeros(5), np.zeros(GR.N_GA), np.zeros(HY.N_HY),
+            np.zeros(HY.N_HY))
 
 
-@njit(cache=True, error_model='numpy')
+@kernel
 def rhs(x, u, P, xd, jd, aux, W):
     """State derivative ``xd`` (18,), diagonal stiff Jacobian ``jd`` (18,), outputs ``aux``.
 
     ``u`` = (u_boom, u_stick), clipped to [-1, 1]; ``W`` is scratch from :func:`make_work` (no
     allocation in the hot path). Returns False if M is not positive definite or qdd not finite.
     """
-    pts = W[0]
-    J = W[1]
-    M = W[2]
-    Ms = W[3]
-    L = W[4]
-    V = W[5]
-    C = V[0]
-    G = V[1]
-    b = V[2]
-    y = V[3]
-    bs = V[4]
-    xs = V[5]
-    Q = W[6]
-    q = Q[0]
-    qd = Q[1]
+    pts, J, M, Ms, L = W[0], W[1], W[2], W[3], W[4]
+    C, G, b, y, bs, qdd = W[5], W[6], W[7], W[8], W[9], W[10]
+    q, qd, g_out, hb, hs = W[11], W[12], W[13], W[14], W[15]
     for i in range(5):
         q[i] = x[i]
         qd[i] = x[5 + i]
     mcg(q, qd, P, pts, J, M, C, G)
-    g_out = aux[AUX_G:AUX_G + GR.N_GA]
     GR.ground_forces(q, qd, x[10], x[11], P, g_out)
-    hb = aux[AUX_HB:AUX_HB + HY.N_HY]
-    hs = aux[AUX_HS:AUX_HS + HY.N_HY]
     for i in range(18):
         jd[i] = 0.0
     tau4 = 0.0
@@ -103,17 +93,14 @@ def rhs(x, u, P, xd, jd, aux, W):
         b[i] = -C[i] - G[i] - g_out[GR.TAU0 + i]
     b[3] += tau4
     b[4] += tau5
-    qdd = aux[AUX_QDD:AUX_QDD + 5]
     ok = True
     if int(P[K.GROUND]) == 2:  # no skid: q1 held, solve the 4 x 4 block
         for i in range(4):
             bs[i] = b[i + 1]
             for j in range(4):
                 Ms[i, j] = M[i + 1, j + 1]
-        ok = solve_spd(Ms, bs, 4, xs, L, y)
+        ok = solve_spd(Ms, bs, 4, qdd[1:], L, y)
         qdd[0] = 0.0
-        for i in range(4):
-            qdd[i + 1] = xs[i]
         lam = C[0] + G[0] + g_out[GR.TAU0]
         for j in range(1, 5):
             lam += M[0, j] * qdd[j]
@@ -135,4 +122,11 @@ def rhs(x, u, P, xd, jd, aux, W):
     xd[11] = g_out[GR.ZD_F]
     jd[10] = g_out[GR.JZ_R]
     jd[11] = g_out[GR.JZ_F]
+    for i in range(GR.N_GA):
+        aux[AUX_G + i] = g_out[i]
+    for i in range(HY.N_HY):
+        aux[AUX_HB + i] = hb[i]
+        aux[AUX_HS + i] = hs[i]
+    for i in range(5):
+        aux[AUX_QDD + i] = qdd[i]
     return ok and math.isfinite(qdd[0] + qdd[1] + qdd[2] + qdd[3] + qdd[4])

@@ -1,0 +1,31 @@
+# SPDX-License-Identifier: Apache-2.0
+"""The compile options of the model's hot-path kernels, in one place.
+
+``kernel`` compiles like ``njit(cache=True, error_model='numpy')`` and additionally without
+numba's reference-counting runtime (``_nrt=False``). Every array a kernel touches is owned by
+its caller for the whole call (scratch from ``make_work()`` / ``make_step_work()``, the
+caller's state and output arrays), so the atomic incref/decref pairs numba otherwise emits
+around array arguments, tuple items and views are pure overhead: measured on this machine they
+were more than half of a ROS2 step (a 3 s, 3 ms-step rollout went from 1.56 ms to 0.75 ms).
+
+The price is a rule: a ``kernel`` must not allocate (no ``np.empty``, ``.copy()``, array
+returns) - numba refuses to compile one that does, so the rule cannot be broken silently.
+Functions that allocate (``rollout_until``, ``rollout_batch``, ``make_work_nb``) stay plain
+``njit`` and hand their buffers to a kernel. ``_nrt`` is a numba flag outside its public API;
+numba is pinned (requirements/constraints.txt) and ``test/model/test_kernels.py`` checks the
+flag is in effect and that kernels still agree with the Python-level model.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+from numba import njit
+
+KERNEL_OPTIONS: dict[str, Any] = {'cache': True, 'error_model': 'numpy', '_nrt': False}
+
+
+def kernel(fn: Callable[..., Any]) -> Any:
+    """Compile ``fn`` as an allocation-free hot-path kernel (see the module docstring)."""
+    return njit(**KERNEL_OPTIONS)(fn)
