@@ -255,6 +255,16 @@ MSGS_KEY="$(hash_inputs msg_defs)|$DEPS_KEY"
 step msgs "$MSGS_KEY" msgs_check msgs_run
 
 # --------------------------------------------------------------------------------------------
+# 4b. bytecode of everything installed. uv (unlike pip) installs no .pyc files, and where
+# PYTHONDONTWRITEBYTECODE is set none get written at import either: every process start (each
+# node of the demo, each test subprocess, each bag tool) then compiles numba, matplotlib,
+# rclpy, ... from source again, ~2 s apiece. Compiled once here (~15 s), keyed on the installs.
+bytecode_run() {
+  "$VPY" -m compileall -q -j 0 "$SITE" >/dev/null
+}
+step bytecode "$MSGS_KEY" true bytecode_run
+
+# --------------------------------------------------------------------------------------------
 # 5. the repository package, editable (import tipover_monitor -> the working tree)
 pkg_check() {
   compgen -G "$SITE/__editable__*tipover_monitor*" >/dev/null
@@ -264,5 +274,7 @@ pkg_run() {
 }
 PKG_KEY="$(hash_inputs setup.py setup.cfg package.xml pyproject.toml resource)|$DEPS_KEY"
 step package "$PKG_KEY" pkg_check pkg_run
+# the working tree's own bytecode (0.1 s when up to date; see 4b)
+"$VPY" -m compileall -q -j 0 "$ROOT/tipover_monitor" >/dev/null
 
 say "$(printf 'ready    %s (%s total)' "$VENV" "$(elapsed "$T_ALL")")"

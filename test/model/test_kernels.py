@@ -76,3 +76,17 @@ def test_compiled_step_equals_interpreted_source() -> None:
         res.append(x_new)
     np.testing.assert_allclose(res[0], res[1], rtol=1e-12, atol=1e-9)
     assert not np.array_equal(res[0], x)      # the step moved the state
+
+
+def test_inverse_dynamics_is_eq4_without_ground() -> None:
+    """The payload estimator's one-call inverse dynamics against M qdd + C + G of the API."""
+    m = load_machine(payload=2500.0)
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        q = np.array([0.0, 0.5, 0.0, 0.9, -2.4]) + rng.normal(0, 0.2, 5)
+        qd, qdd = rng.normal(0, 0.5, 5), rng.normal(0, 2.0, 5)
+        tau = np.empty(5)
+        PD.inverse_dynamics(q, qd, qdd, m.P, np.empty((7, 2)), np.empty((3, 5)),
+                            np.empty((5, 5)), np.empty(5), np.empty(5), tau)
+        want = m.mass_matrix(q) @ qdd + m.coriolis(q, qd) + m.gravity(q)
+        np.testing.assert_allclose(tau, want, rtol=1e-12, atol=1e-9 * np.abs(want).max())

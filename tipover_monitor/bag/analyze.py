@@ -5,7 +5,8 @@ Reads the measurements (joint_states, base_odom, hydraulic_state) and valve comm
 and drives the very classes the predictor and warning nodes run
 (:mod:`tipover_monitor.monitor.cycle`) with a virtual clock: the bag's receive times, the
 predictor's ``rate`` timer and its command-triggered cycles, the warning's timer. The rollouts
-run in parallel worker processes (--jobs), so a bag is analyzed many times faster than real time.
+run on parallel threads (--jobs; the compiled model releases the GIL) while the estimator goes
+on through the bag, so a bag is analyzed many times faster than real time.
 Writes a new bag with the inputs, the offline ``/tipover/prediction``, ``/tipover/risk`` and
 ``/tipover/command_limits`` (a live run's outputs, if the bag has them, are kept under
 ``/live/...``), a PNG report (base skid/heave/pitch, edge heights against the undeformed spring
@@ -24,11 +25,13 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Callable
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, field
 import math
 import os
 from pathlib import Path
 import sys
+import threading
 import time
 from typing import Any
 
@@ -100,7 +103,7 @@ def build_parser() -> argparse.ArgumentParser:
                     help='drop non-finite measurements (as the live predictor does) instead '
                     'of failing with exit 5')
     ap.add_argument('-j', '--jobs', type=int, default=0,
-                    help='rollout worker processes (default: one per CPU; 1 = in-process)')
+                    help='rollout threads (default: one per CPU; 1 = all in the main thread)')
     ap.add_argument('--json', default=None, help='also write the summary as JSON here')
     ap.add_argument('-q', '--quiet', action='store_true', help='no progress lines')
     return ap
@@ -281,36 +284,61 @@ def read_inputs(reader: bagio.BagReader, ns: str, skip_invalid: bool, copy_input
 
 # --- the offline monitor -------------------------------------------------------------------
 
-_WORKER: dict[str, Any] = {}
+class _Rollouts:
+    """Runs :func:`compute` for planned jobs on ``n`` threads (the numba kernels release the
+    GIL), each thread with its own :class:`~tipover_monitor.model.prediction.Predictor` per
+    payload (a Predictor owns its buffers); jobs are submitted as the schedule plans them, so
+    the estimator (main thread) and the rollouts overlap."""
 
+    def __init__(self, cfg: PredictorConfig, n: int) -> None:
+        self.cfg = cfg
+        self.n = n
+        self._local = threading.local()
+        self._pool = ThreadPoolExecutor(n, thread_name_prefix='rollout') if n > 1 else None
 
-def _worker_init(cfg: PredictorConfig) -> None:
-    _WORKER['cfg'] = cfg
-    _WORKER['cache'] = {}
+    def _predictor(self, payload: float) -> Any:
+        cache: dict[float, Any] | None = getattr(self._local, 'cache', None)
+        if cache is None:
+            cache = self._local.cache = {}
+        pred = cache.get(payload)
+        if pred is None:
+            if len(cache) > 8:
+                cache.clear()
+            pred = cache[payload] = make_model_predictor(self.cfg, payload)
+        return pred
 
+    def _run(self, job: RolloutJob) -> PredictionOutcome:
+        t0 = time.perf_counter()
+        out = compute(self._predictor(job.model_payload), job, self.cfg)
+        out.compute_time = time.perf_counter() - t0
+        return out
 
-def _worker_compute(job: RolloutJob) -> PredictionOutcome:
-    cfg: PredictorConfig = _WORKER['cfg']
-    cache: dict[float, Any] = _WORKER['cache']
-    pred = cache.get(job.model_payload)
-    if pred is None:
-        if len(cache) > 8:
-            cache.clear()
-        pred = cache[job.model_payload] = make_model_predictor(cfg, job.model_payload)
-    t0 = time.perf_counter()
-    out = compute(pred, job, cfg)
-    out.compute_time = time.perf_counter() - t0
-    return out
+    def submit(self, job: RolloutJob) -> Future[PredictionOutcome]:
+        if self._pool is not None:
+            return self._pool.submit(self._run, job)
+        f: Future[PredictionOutcome] = Future()
+        f.set_result(self._run(job))
+        return f
+
+    def close(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
 
 
 def run_predictor(inp: Inputs, cfg: PredictorConfig, jobs: int,
                   progress: Callable[[str], None]) -> tuple[list[PredictionOutcome], int]:
-    """The predictor node over the bag: schedule + estimator in order, rollouts in parallel."""
+    """The predictor node over the bag: schedule + estimator in order (this thread), rollouts
+    on ``jobs`` threads (0: one per CPU) as they are planned."""
     cycle = PredictorCycle(cfg)
-    planned: list[RolloutJob | PredictionOutcome] = []
+    n_jobs = jobs if jobs > 0 else len(os.sched_getaffinity(0))
+    pool = _Rollouts(cfg, n_jobs)
+    planned: list[Future[PredictionOutcome] | PredictionOutcome] = []
     period = 1.0 / cfg.rate
     k = 1
     t_first = inp.events[0][0] if inp.events else inp.t0
+
+    def emit(job: RolloutJob | PredictionOutcome) -> None:
+        planned.append(pool.submit(job) if isinstance(job, RolloutJob) else job)
 
     def advance(until: float) -> None:
         """The node's timers between messages: the rate timer and held-back commands."""
@@ -321,50 +349,30 @@ def run_predictor(inp: Inputs, cfg: PredictorConfig, jobs: int,
             if min(t_tick, t_pend) > until:
                 return
             if t_pend <= t_tick:
-                planned.append(cycle.plan(t_pend))
+                emit(cycle.plan(t_pend))
             else:
                 if cycle.timer_due(t_tick):
-                    planned.append(cycle.plan(t_tick))
+                    emit(cycle.plan(t_tick))
                 k += 1
 
-    for now, _, kind, payload in inp.events:
-        advance(now)
-        if kind == 'cmd':
-            if cycle.set_command(payload[0], payload[1], payload[2], now):
-                planned.append(cycle.plan(now))
-        else:
-            stamp, vals = payload
-            cycle.add_measurement(kind, stamp, now, *vals)
-    advance(inp.t_end)
-    todo = [(i, j) for i, j in enumerate(planned) if isinstance(j, RolloutJob)]
-    results: list[Any] = list(planned)
-    n_jobs = jobs if jobs > 0 else len(os.sched_getaffinity(0))
     t_prog = time.monotonic()
-    if n_jobs <= 1 or len(todo) < 20:
-        preds: dict[float, Any] = {cycle.model_payload: cycle.pred}
-        for n, (i, j) in enumerate(todo):
-            p = preds.get(j.model_payload)
-            if p is None:
-                p = preds[j.model_payload] = make_model_predictor(cfg, j.model_payload)
-            t0 = time.perf_counter()
-            results[i] = compute(p, j, cfg)
-            results[i].compute_time = time.perf_counter() - t0
+    try:
+        for n, (now, _, kind, payload) in enumerate(inp.events):
+            advance(now)
+            if kind == 'cmd':
+                if cycle.set_command(payload[0], payload[1], payload[2], now):
+                    emit(cycle.plan(now))
+            else:
+                stamp, vals = payload
+                cycle.add_measurement(kind, stamp, now, *vals)
             if time.monotonic() - t_prog > 2.0:
                 t_prog = time.monotonic()
-                progress(f'rollouts {100 * (n + 1) / len(todo):3.0f} %')
-    else:
-        import multiprocessing as mp
-
-        # numba kernels are compiled (or loaded) here, before the fork
-        cycle.pred.predict(todo[0][1].x0, np.zeros(2))
-        ctx = mp.get_context('fork')
-        with ctx.Pool(n_jobs, initializer=_worker_init, initargs=(cfg,)) as pool:
-            it = pool.imap(_worker_compute, [j for _, j in todo], chunksize=8)
-            for n, ((i, _), out) in enumerate(zip(todo, it, strict=True)):
-                results[i] = out
-                if time.monotonic() - t_prog > 2.0:
-                    t_prog = time.monotonic()
-                    progress(f'rollouts {100 * (n + 1) / len(todo):3.0f} % ({n_jobs} workers)')
+                progress(f'predictor {100 * (n + 1) / len(inp.events):3.0f} % of the bag '
+                         f'({n_jobs} rollout threads)')
+        advance(inp.t_end)
+        results = [r.result() if isinstance(r, Future) else r for r in planned]
+    finally:
+        pool.close()
     return results, n_jobs
 
 
@@ -463,7 +471,7 @@ class Summary:
         lines = [
             f'bag            {self.bag} ({self.duration:.1f} s)',
             f'analysis       {self.wall_time:.2f} s wall ({self.speedup:.1f}x real time; '
-            f'{self.workers} worker(s)); {self.n_predictions} predictions, {self.n_rollouts} '
+            f'{self.workers} rollout thread(s)); {self.n_predictions} predictions, {self.n_rollouts} '
             f'with rollouts, {self.n_failed} failed, {self.n_stale} stale/no-state',
             f'first lift-off {f(self.first_lift_off)} {self.lift_off_edge} '
             f'(max lift {1e3 * self.max_lift:.1f} mm above the spring line)',

@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """The compile options of the model's hot-path kernels, in one place.
 
-``kernel`` compiles like ``njit(cache=True, error_model='numpy')`` and additionally without
+``kernel`` compiles like ``njit(cache=True, error_model='numpy', nogil=True)`` (the GIL is
+released, so rollouts run in parallel threads: ``bag_analyze --jobs``) and additionally without
 numba's reference-counting runtime (``_nrt=False``). Every array a kernel touches is owned by
 its caller for the whole call (scratch from ``make_work()`` / ``make_step_work()``, the
 caller's state and output arrays), so the atomic incref/decref pairs numba otherwise emits
@@ -23,7 +24,8 @@ from typing import Any
 
 from numba import njit
 
-KERNEL_OPTIONS: dict[str, Any] = {'cache': True, 'error_model': 'numpy', '_nrt': False}
+KERNEL_OPTIONS: dict[str, Any] = {'cache': True, 'error_model': 'numpy', 'nogil': True,
+                                  '_nrt': False}
 
 
 def kernel(fn: Callable[..., Any]) -> Any:

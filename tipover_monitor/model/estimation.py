@@ -25,6 +25,7 @@ from . import packing as K
 from .ground import friction_levers, stribeck
 from .hydraulics import V_COULOMB, cylinder_length
 from .machine import Machine
+from .planar_dynamics import inverse_dynamics
 from .state import N_X
 
 
@@ -101,15 +102,17 @@ class PayloadEstimator:
         self.sxx = 0.0
         self.sxy = 0.0
         self.info = 0.0
+        self._work = (np.empty((7, 2)), np.empty((3, 5)), np.empty((5, 5)), np.empty(5),
+                      np.empty(5))
+        self._tau0 = np.empty(5)
+        self._tau1 = np.empty(5)
 
     def _regressor(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray) -> tuple[np.ndarray,
                                                                                  np.ndarray]:
-        M0, M1 = self.m0.mass_matrix(q), self.m1.mass_matrix(q)
-        C0, C1 = self.m0.coriolis(q, qd), self.m1.coriolis(q, qd)
-        G0, G1 = self.m0.gravity(q), self.m1.gravity(q)
-        tau0 = M0 @ qdd + C0 + G0
-        phi = (M1 - M0) @ qdd + (C1 - C0) + (G1 - G0)
-        return tau0[3:5], phi[3:5]
+        # the model is affine in the point payload: tau(m) = tau(0) + m (tau(1) - tau(0))
+        inverse_dynamics(q, qd, qdd, self.m0.P, *self._work, self._tau0)
+        inverse_dynamics(q, qd, qdd, self.m1.P, *self._work, self._tau1)
+        return self._tau0[3:5].copy(), self._tau1[3:5] - self._tau0[3:5]
 
     def update(self, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray, tau: np.ndarray,
                dt: float) -> float:

@@ -119,7 +119,7 @@ def make_step_work() -> tuple:
     return make_step_work_nb()
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def make_step_work_nb():
     """:func:`make_step_work` for compiled callers."""
     return (np.zeros(2), np.zeros(18), np.zeros(18), np.zeros(18), np.zeros(18), np.zeros(18),
@@ -147,14 +147,14 @@ def ros2_step(x, t, dt, ut, uv, P, x_new, aux, S):
     return True
 
 
-@njit(cache=True, error_model='numpy')
+@njit(cache=True, error_model='numpy', nogil=True)
 def rollout(x0, t0, ut, uv, dt, n_steps, sample_every, P, xs, auxs, summary):
     """Integrate n_steps of dt from (t0, x0) under the command table (ut, uv); see
     :func:`rollout_until`, of which this is the full-horizon form."""
     rollout_until(x0, t0, ut, uv, dt, n_steps, sample_every, P, xs, auxs, summary, False)
 
 
-@njit(cache=True, error_model='numpy')
+@njit(cache=True, error_model='numpy', nogil=True)
 def rollout_until(x0, t0, ut, uv, dt, n_steps, sample_every, P, xs, auxs, summary,
                   stop_on_unload):
     """Integrate n_steps of dt from (t0, x0) under the command table (ut, uv).
@@ -245,7 +245,7 @@ def _rollout_loop(x, x_new, aux, S, pts, t0, ut, uv, dt, n_steps, sample_every, 
     summary[S_T_END] = k * dt
 
 
-@njit(cache=True, error_model='numpy')
+@njit(cache=True, error_model='numpy', nogil=True)
 def rollout_batch(x0, t0, ut, uvs, dt, n_steps, P, summaries, stop_on_unload=False):
     """What-if batch: one rollout per command table ``uvs[b]``, summaries only (B, N_SUMMARY);
     ``stop_on_unload`` ends each at its first unloading (see :func:`rollout_until`)."""

@@ -9,7 +9,9 @@ impossible values (negative mass, mu_c > mu_s, rod >= bore, ...) are all rejecte
 
 from __future__ import annotations
 
+import copy
 from dataclasses import fields, replace
+import functools
 import math
 from pathlib import Path
 import re
@@ -165,6 +167,13 @@ def _check_physics(r: _Reader, p: MachineParams) -> None:
             raise r.fail(f'links.{name}.inertia', 'inertia must be positive definite')
 
 
+@functools.lru_cache(maxsize=8)
+def _parse_yaml(text: str) -> Any:
+    """YAML parse, memoized on the file's text: a monitor rebuilds its model for each new
+    payload estimate, and the parse (~60 ms) dwarfs the validation. Callers get a deep copy."""
+    return yaml.safe_load(text)
+
+
 def load_machine_params(path: str | Path | None = None, *, payload: float | None = None,
                         friction: str | None = None, ground_model: str | None = None,
                         hydraulics_on: bool = True) -> MachineParams:
@@ -182,7 +191,7 @@ def load_machine_params(path: str | Path | None = None, *, payload: float | None
     except OSError as exc:
         raise MachineFileError(f'{p}: cannot read: {exc.strerror or exc}') from exc
     try:
-        doc = yaml.safe_load(text)
+        doc = copy.deepcopy(_parse_yaml(text))
     except yaml.YAMLError as exc:
         raise MachineFileError(f'{p}: not valid YAML: {exc}') from exc
     doc = r.section(doc, '<top level>')

@@ -140,6 +140,18 @@ def mcg(q, qd, P, pts, J, M, C, G):
 
 
 @kernel
+def inverse_dynamics(q, qd, qdd, P, pts, J, M, C, G, tau):
+    """tau = M(q) qdd + C(q, qd) + G(q), eq. (4) without the ground forces, into ``tau`` (5,);
+    pts, J, M, C, G are :func:`mcg`'s scratch/outputs."""
+    mcg(q, qd, P, pts, J, M, C, G)
+    for i in range(5):
+        s = C[i] + G[i]
+        for j in range(5):
+            s += M[i, j] * qdd[j]
+        tau[i] = s
+
+
+@kernel
 def potential_energy(q, P, pts):
     """V = sum_b m_b g Y_b (zero at the frame-0 origin height), J."""
     body_points(q, P, pts)

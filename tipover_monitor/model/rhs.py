@@ -37,7 +37,7 @@ def make_work() -> tuple:
     return make_work_nb()
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def make_work_nb():
     """:func:`make_work` for compiled callers."""
     return (np.zeros((7, 2)), np.zeros((3, 5)), np.zeros((5, 5)), np.zeros((5, 5)),

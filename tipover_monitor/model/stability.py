@@ -35,7 +35,7 @@ MEASURE_NAMES = ('fn_rear', 'fn_front', 'lift_rear', 'lift_front', 'margin', 'zm
                  'static_margin', 'com_x')
 
 
-@njit(cache=True, error_model='numpy')
+@njit(cache=True, error_model='numpy', nogil=True)
 def _wrap(a):
     while a > math.pi:
         a -= 2.0 * math.pi
@@ -44,7 +44,7 @@ def _wrap(a):
     return a
 
 
-@njit(cache=True, error_model='numpy')
+@njit(cache=True, error_model='numpy', nogil=True)
 def measures(x, aux, P, out):
     """Fill ``out`` (N_MEAS,) for one sample."""
     q = x[0:5]
@@ -128,7 +128,7 @@ def measures(x, aux, P, out):
     out[M_COM_X] = cx - q[0]
 
 
-@njit(cache=True, error_model='numpy')
+@njit(cache=True, error_model='numpy', nogil=True)
 def measures_series(xs, auxs, P, out):
     """Measures for every row of a trajectory; rows with NaN state are left NaN."""
     for i in range(xs.shape[0]):
