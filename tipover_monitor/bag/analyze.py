@@ -471,7 +471,8 @@ class Summary:
         lines = [
             f'bag            {self.bag} ({self.duration:.1f} s)',
             f'analysis       {self.wall_time:.2f} s wall ({self.speedup:.1f}x real time; '
-            f'{self.workers} rollout thread(s)); {self.n_predictions} predictions, {self.n_rollouts} '
+            f'{self.workers} rollout thread(s)); {self.n_predictions} predictions, '
+            f'{self.n_rollouts} '
             f'with rollouts, {self.n_failed} failed, {self.n_stale} stale/no-state',
             f'first lift-off {f(self.first_lift_off)} {self.lift_off_edge} '
             f'(max lift {1e3 * self.max_lift:.1f} mm above the spring line)',

@@ -83,7 +83,12 @@ def normal_force(h, hd, k, c, x0):
 @kernel
 def ground_forces(q, qd, z_r, z_f, P, out):
     """Contact and friction forces and tau_ext into ``out`` (N_GA,); see the slot constants."""
-    s3, c3 = math.sin(q[2]), math.cos(q[2])
+    ground_forces_cs(q, qd, z_r, z_f, math.sin(q[2]), math.cos(q[2]), P, out)
+
+
+@kernel
+def ground_forces_cs(q, qd, z_r, z_f, s3, c3, P, out):
+    """:func:`ground_forces` with sin q3, cos q3 given."""
     br, bf, x0 = P[K.BR], P[K.BF], P[K.X0]
     h_a = q[1] - br * s3
     h_b = q[1] + bf * s3

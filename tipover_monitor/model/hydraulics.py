@@ -53,7 +53,12 @@ def sqrt_r_prime(x, d):
 @kernel
 def cylinder_length(theta, P, off):
     """Pin-to-pin length L (m) and dL/dtheta (m/rad) at joint angle theta (rad)."""
-    c, s = math.cos(theta), math.sin(theta)
+    return cylinder_length_cs(math.cos(theta), math.sin(theta), P, off)
+
+
+@kernel
+def cylinder_length_cs(c, s, P, off):
+    """:func:`cylinder_length` from cos theta, sin theta."""
     bx, by = P[off + K.PCX], P[off + K.PCY]
     rx, ry = c * bx - s * by, s * bx + c * by
     dx, dy = rx - P[off + K.PPX], ry - P[off + K.PPY]
@@ -99,7 +104,14 @@ def _spool_flows(p_in, p_out, k_in, k_out, P):
 @kernel
 def cylinder_rates(theta, thetad, s, p_h, p_r, k_share, P, off, out):
     """Force, joint torque, chamber pressure rates (+ their self-derivatives) into ``out``."""
-    length, dl = cylinder_length(theta, P, off)
+    cylinder_rates_cs(math.cos(theta), math.sin(theta), thetad, s, p_h, p_r, k_share, P, off,
+                      out)
+
+
+@kernel
+def cylinder_rates_cs(c, sn, thetad, s, p_h, p_r, k_share, P, off, out):
+    """:func:`cylinder_rates` from cos theta, sin theta (theta: the joint angle)."""
+    length, dl = cylinder_length_cs(c, sn, P, off)
     y = length - P[off + K.LCLOSED]
     yd = dl * thetad
     stroke = P[off + K.STROKE]

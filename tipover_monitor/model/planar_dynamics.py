@@ -29,12 +29,16 @@ from ._jit import kernel
 def body_points(q, P, pts):
     """Planar points (X fwd, Y up), rows: G, O3 (boom foot), O4 (stick pivot), O5 (grapple),
     CoG of base, boom, stick+payload. ``pts`` is (7, 2)."""
-    c3, s3 = math.cos(q[2]), math.sin(q[2])
-    p4 = q[2] + q[3]
-    p5 = p4 + q[4]
-    c4, s4 = math.cos(p4), math.sin(p4)
-    c5, s5 = math.cos(p5), math.sin(p5)
-    gx, gy = q[0], q[1]
+    body_points_cs(q[0], q[1], math.cos(q[2]), math.sin(q[2]), math.cos(q[3]), math.sin(q[3]),
+                   math.cos(q[4]), math.sin(q[4]), P, pts)
+
+
+@kernel
+def body_points_cs(gx, gy, c3, s3, cq4, sq4, cq5, sq5, P, pts):
+    """:func:`body_points` from (q1, q2) and the cosines/sines of q3, q4, q5 (the callers that
+    need them elsewhere too compute each once); the absolute angles by angle addition."""
+    c4, s4 = c3 * cq4 - s3 * sq4, s3 * cq4 + c3 * sq4
+    c5, s5 = c4 * cq5 - s4 * sq5, s4 * cq5 + c4 * sq5
     o3x = gx + P[K.A3] * c3 - P[K.D3] * s3
     o3y = gy + P[K.A3] * s3 + P[K.D3] * c3
     o4x = o3x + P[K.A4] * c4
@@ -79,6 +83,12 @@ def mcg(q, qd, P, pts, J, M, C, G):
     M_kl = sum_b m_b r_bk . r_bl + I_b, M_0k = -sum_b m_b r_bk,y, M_1k = sum_b m_b r_bk,x.
     """
     body_points(q, P, pts)
+    mcg_at_points(qd, P, pts, M, C, G)
+
+
+@kernel
+def mcg_at_points(qd, P, pts, M, C, G):
+    """:func:`mcg` with ``pts`` already filled by :func:`body_points` for q."""
     w3 = qd[2]
     w4 = w3 + qd[3]
     w5 = w4 + qd[4]

@@ -18,7 +18,7 @@ from . import ground as GR
 from . import hydraulics as HY
 from . import packing as K
 from ._jit import kernel
-from .planar_dynamics import mcg, solve_spd
+from .planar_dynamics import body_points_cs, mcg_at_points, solve_spd
 
 AUX_G = 0
 AUX_HB = GR.N_GA
@@ -53,14 +53,20 @@ def rhs(x, u, P, xd, jd, aux, W):
     ``u`` = (u_boom, u_stick), clipped to [-1, 1]; ``W`` is scratch from :func:`make_work` (no
     allocation in the hot path). Returns False if M is not positive definite or qdd not finite.
     """
-    pts, J, M, Ms, L = W[0], W[1], W[2], W[3], W[4]
+    pts, M, Ms, L = W[0], W[2], W[3], W[4]   # W[1]: mcg's Jacobian scratch, unused here
     C, G, b, y, bs, qdd = W[5], W[6], W[7], W[8], W[9], W[10]
     q, qd, g_out, hb, hs = W[11], W[12], W[13], W[14], W[15]
     for i in range(5):
         q[i] = x[i]
         qd[i] = x[5 + i]
-    mcg(q, qd, P, pts, J, M, C, G)
-    GR.ground_forces(q, qd, x[10], x[11], P, g_out)
+    # each joint angle's cosine and sine once, shared by the kinematics, the ground and the
+    # cylinder geometry (6 of the 12 trigonometric calls of the separate kernels)
+    c3, s3 = math.cos(x[2]), math.sin(x[2])
+    c4, s4 = math.cos(x[3]), math.sin(x[3])
+    c5, s5 = math.cos(x[4]), math.sin(x[4])
+    body_points_cs(x[0], x[1], c3, s3, c4, s4, c5, s5, P, pts)
+    mcg_at_points(qd, P, pts, M, C, G)
+    GR.ground_forces_cs(q, qd, x[10], x[11], s3, c3, P, g_out)
     for i in range(18):
         jd[i] = 0.0
     tau4 = 0.0
@@ -70,8 +76,8 @@ def rhs(x, u, P, xd, jd, aux, W):
         d_s = HY.meter_in_demand(x[13], P, K.CYL_STICK)
         demand = d_b + d_s
         k_share = 1.0 if demand <= P[K.QPUMP] else P[K.QPUMP] / demand
-        HY.cylinder_rates(q[3], qd[3], x[12], x[14], x[15], k_share, P, K.CYL_BOOM, hb)
-        HY.cylinder_rates(q[4], qd[4], x[13], x[16], x[17], k_share, P, K.CYL_STICK, hs)
+        HY.cylinder_rates_cs(c4, s4, qd[3], x[12], x[14], x[15], k_share, P, K.CYL_BOOM, hb)
+        HY.cylinder_rates_cs(c5, s5, qd[4], x[13], x[16], x[17], k_share, P, K.CYL_STICK, hs)
         tau4 = hb[HY.TAU]
         tau5 = hs[HY.TAU]
         tau_s = P[K.TAU_SPOOL]
