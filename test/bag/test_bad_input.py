@@ -157,3 +157,29 @@ def test_cli_help_and_exit_codes():
     p = subprocess.run([sys.executable, '-m', 'tipover_monitor.bag.replay', str(SRC),
                         '--remap', 'nonsense'], capture_output=True, text=True, timeout=60)
     assert p.returncode == EXIT_USAGE and 'FROM:=TO' in p.stderr
+
+
+@pytest.mark.parametrize('jobs', ['1', '2'])   # report in-process / in a forked child
+def test_report_failure_leaves_no_output(small, tmp_path, capsys, jobs):
+    """The report cannot be written (its folder is a file): exit 6 naming the report, and the
+    output bag, already complete by then, is removed too (all outputs or none)."""
+    (tmp_path / 'blocker').write_text('a file, not a folder')
+    out = tmp_path / 'out'
+    rep = tmp_path / 'blocker' / 'report.png'
+    rc = analyze.main([str(small), '-o', str(out), '--report', str(rep), '-q', '-j', jobs])
+    err = capsys.readouterr().err
+    assert rc == 6 and 'report.png: cannot write report' in err, err
+    assert not out.exists() and not list(tmp_path.glob('.*partial*'))
+
+
+@pytest.mark.parametrize('jobs', ['1', '2'])
+def test_bag_output_failure_leaves_no_report(small, tmp_path, capsys, jobs):
+    """The output bag cannot be written: exit 6 naming it, and the report (drawn meanwhile in
+    a forked child with -j 2) is not left behind."""
+    (tmp_path / 'blocker').write_text('a file, not a folder')
+    out = tmp_path / 'blocker' / 'out'
+    rep = tmp_path / 'report.png'
+    rc = analyze.main([str(small), '-o', str(out), '--report', str(rep), '-q', '-j', jobs])
+    err = capsys.readouterr().err
+    assert rc == 6 and 'blocker/out' in err, err
+    assert not rep.exists() and not list(tmp_path.glob('.*partial*'))

@@ -26,6 +26,7 @@ from __future__ import annotations
 import argparse
 from collections.abc import Callable
 from concurrent.futures import Future, ThreadPoolExecutor
+import contextlib
 from dataclasses import dataclass, field
 import math
 import os
@@ -47,6 +48,7 @@ from tipover_monitor.bag.errors import (
     BagTopicError,
     BagUsageError,
 )
+from tipover_monitor.bag.forked import ForkedCall, fork_available
 from tipover_monitor.bag.record import run_tool
 from tipover_monitor.monitor import limits as LM
 from tipover_monitor.monitor import risk as RK
@@ -325,55 +327,79 @@ class _Rollouts:
             self._pool.shutdown(wait=True, cancel_futures=True)
 
 
-def run_predictor(inp: Inputs, cfg: PredictorConfig, jobs: int,
-                  progress: Callable[[str], None]) -> tuple[list[PredictionOutcome], int]:
-    """The predictor node over the bag: schedule + estimator in order (this thread), rollouts
-    on ``jobs`` threads (0: one per CPU) as they are planned."""
-    cycle = PredictorCycle(cfg)
-    n_jobs = jobs if jobs > 0 else len(os.sched_getaffinity(0))
-    pool = _Rollouts(cfg, n_jobs)
-    planned: list[Future[PredictionOutcome] | PredictionOutcome] = []
-    period = 1.0 / cfg.rate
-    k = 1
-    t_first = inp.events[0][0] if inp.events else inp.t0
+class OfflinePredictor:
+    """The predictor node over a bag: schedule + estimator in order (the caller's thread),
+    rollouts on ``jobs`` threads (0: one per CPU) as they are planned. :meth:`feed` each input
+    event in receive-time order, then :meth:`finish`."""
 
-    def emit(job: RolloutJob | PredictionOutcome) -> None:
-        planned.append(pool.submit(job) if isinstance(job, RolloutJob) else job)
+    def __init__(self, cfg: PredictorConfig, jobs: int) -> None:
+        self.cycle = PredictorCycle(cfg)
+        self.n_jobs = jobs if jobs > 0 else len(os.sched_getaffinity(0))
+        self._pool = _Rollouts(cfg, self.n_jobs)
+        self._planned: list[Future[PredictionOutcome] | PredictionOutcome] = []
+        self._period = 1.0 / cfg.rate
+        self._k = 1
+        self._t_first: float | None = None
 
-    def advance(until: float) -> None:
+    def _emit(self, job: RolloutJob | PredictionOutcome) -> None:
+        self._planned.append(self._pool.submit(job) if isinstance(job, RolloutJob) else job)
+
+    def _advance(self, until: float) -> None:
         """The node's timers between messages: the rate timer and held-back commands."""
-        nonlocal k
+        cycle = self.cycle
+        assert self._t_first is not None
         while True:
-            t_tick = t_first + k * period
+            t_tick = self._t_first + self._k * self._period
             t_pend = cycle.pending_time()
             if min(t_tick, t_pend) > until:
                 return
             if t_pend <= t_tick:
-                emit(cycle.plan(t_pend))
+                self._emit(cycle.plan(t_pend))
             else:
                 if cycle.timer_due(t_tick):
-                    emit(cycle.plan(t_tick))
-                k += 1
+                    self._emit(cycle.plan(t_tick))
+                self._k += 1
 
-    t_prog = time.monotonic()
+    def feed(self, event: tuple[float, int, str, Any]) -> None:
+        now, _, kind, payload = event
+        if self._t_first is None:
+            self._t_first = now       # the node's timers start with its first input
+        self._advance(now)
+        if kind == 'cmd':
+            if self.cycle.set_command(payload[0], payload[1], payload[2], now):
+                self._emit(self.cycle.plan(now))
+        else:
+            stamp, vals = payload
+            self.cycle.add_measurement(kind, stamp, now, *vals)
+
+    def finish(self, t_end: float) -> list[PredictionOutcome]:
+        """Run the timers to ``t_end``, wait for every rollout; outcomes in schedule order."""
+        try:
+            if self._t_first is None:
+                self._t_first = t_end
+            self._advance(t_end)
+            return [r.result() if isinstance(r, Future) else r for r in self._planned]
+        finally:
+            self.close()
+
+    def close(self) -> None:
+        self._pool.close()
+
+
+def run_predictor(inp: Inputs, cfg: PredictorConfig, jobs: int,
+                  progress: Callable[[str], None]) -> tuple[list[PredictionOutcome], int]:
+    """:class:`OfflinePredictor` over inputs already read."""
+    op = OfflinePredictor(cfg, jobs)
     try:
-        for n, (now, _, kind, payload) in enumerate(inp.events):
-            advance(now)
-            if kind == 'cmd':
-                if cycle.set_command(payload[0], payload[1], payload[2], now):
-                    emit(cycle.plan(now))
-            else:
-                stamp, vals = payload
-                cycle.add_measurement(kind, stamp, now, *vals)
+        t_prog = time.monotonic()
+        for n, ev in enumerate(inp.events):
+            op.feed(ev)
             if time.monotonic() - t_prog > 2.0:
                 t_prog = time.monotonic()
-                progress(f'predictor {100 * (n + 1) / len(inp.events):3.0f} % of the bag '
-                         f'({n_jobs} rollout threads)')
-        advance(inp.t_end)
-        results = [r.result() if isinstance(r, Future) else r for r in planned]
+                progress(f'predictor {100 * (n + 1) / len(inp.events):3.0f} % of the bag')
+        return op.finish(inp.t_end), op.n_jobs
     finally:
-        pool.close()
-    return results, n_jobs
+        op.close()
 
 
 def run_warning(preds: list[PredictionOutcome], cfg: WarningConfig, rate: float, t_first: float,
@@ -593,6 +619,11 @@ def write_bag(path: Path, overwrite: bool, inp: Inputs, reader: bagio.BagReader,
     return w.close()
 
 
+def _report_tmp(path: Path, pid: int) -> Path:
+    """Where process ``pid`` draws the report before renaming it to ``path``."""
+    return path.with_name(f'.{path.name}.partial-{pid}.png')
+
+
 def write_report(path: Path, overwrite: bool, inp: Inputs, preds: list[PredictionOutcome],
                  risks: list[RiskOutcome], kin: Any, title: str) -> Path:
     import matplotlib
@@ -658,13 +689,14 @@ def write_report(path: Path, overwrite: bool, inp: Inputs, preds: list[Predictio
             a.legend(fontsize=7, loc='upper right')
     ax[0].set_title(title)
     fig.tight_layout()
-    tmp = path.with_name(f'.{path.name}.partial-{os.getpid()}.png')
+    tmp = _report_tmp(path, os.getpid())
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         fig.savefig(tmp, dpi=80)
         os.replace(tmp, path)
     except OSError as exc:
-        tmp.unlink(missing_ok=True)
+        with contextlib.suppress(OSError):     # e.g. the folder is not one: nothing to remove
+            tmp.unlink(missing_ok=True)
         raise BagOutputError(f'{path}: cannot write report: {exc}') from exc
     finally:
         plt.close(fig)
@@ -689,6 +721,8 @@ def analyze(args: argparse.Namespace) -> Summary:
             'messages')
         inp = read_inputs(reader, args.namespace, args.skip_invalid,
                           not args.no_inputs and not args.no_bag, log)
+        # (feeding the predictor while the bag is decoded was measured slower: both are
+        # GIL-bound Python, and the rollout threads' glue then waits for the GIL)
         t_an = time.perf_counter()
         preds, workers = run_predictor(inp, pcfg, args.jobs, log)
         t_first = inp.events[0][0] if inp.events else inp.t0
@@ -699,13 +733,29 @@ def analyze(args: argparse.Namespace) -> Summary:
         s = summarize(inp, preds, risks, kin, str(bag), reader.duration)
         s.workers = workers
         log(f'{len(preds)} predictions in {analysis_time:.2f} s')
-        if not args.no_bag:
-            s.outputs.append(str(write_bag(out, args.overwrite, inp, reader, preds, risks,
-                                           'base_link', not args.no_inputs)))
+        title = f'{bag.name}: offline analysis'
+        report_job = None
+        if not args.no_report and not args.no_bag and args.jobs != 1 and fork_available():
+            # the report is drawn in a forked child while this process writes the bag
+            report_job = ForkedCall(write_report, report, args.overwrite, inp, preds, risks,
+                                    kin, title)
+        try:
+            if not args.no_bag:
+                s.outputs.append(str(write_bag(out, args.overwrite, inp, reader, preds, risks,
+                                               'base_link', not args.no_inputs)))
+        except BaseException:
+            if report_job is not None:
+                report_job.cancel()
+                for p in (report, _report_tmp(report, report_job.pid)):
+                    p.unlink(missing_ok=True)   # all outputs or none
+            raise
     if not args.no_report:
         try:
-            s.outputs.append(str(write_report(report, args.overwrite, inp, preds, risks, kin,
-                                              f'{bag.name}: offline analysis')))
+            if report_job is not None:
+                s.outputs.append(str(report_job.result()))
+            else:
+                s.outputs.append(str(write_report(report, args.overwrite, inp, preds, risks,
+                                                  kin, title)))
         except BaseException:
             if not args.no_bag:
                 import shutil
