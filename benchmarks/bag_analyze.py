@@ -4,9 +4,15 @@
 
     .venv/bin/python benchmarks/bag_analyze.py [BAG ...] [--jobs N]
 
-For each bag: the whole command line as a user runs it (a fresh interpreter: imports, numba
-cache load, matplotlib, report), and the analysis core in-process (estimator, schedule,
-rollouts, warning) once everything is loaded. Target (issue 4): >= 20x real time.
+For each bag (bag duration / wall time = "x"):
+
+* CLI: the whole command line as a user runs it, in a fresh interpreter (imports, numba cache
+  load, reading the bag, the analysis, the output bag and the PNG report);
+* read + analysis, in-process once loaded: decoding and checking the inputs, then the predictor
+  (estimator, schedule, rollouts) and the warning logic;
+* analysis: the predictor and warning logic alone (issue 4's target: >= 20x real time).
+
+Each in-process number is the best of ``--repeat`` runs (this machine is a shared VM).
 """
 
 from __future__ import annotations
@@ -27,11 +33,12 @@ def main() -> int:
     ap.add_argument('bags', nargs='*', default=[str(p) for p in sorted((ROOT / 'bags').iterdir())
                                                  if (p / 'metadata.yaml').is_file()])
     ap.add_argument('--jobs', type=int, default=0)
+    ap.add_argument('--repeat', type=int, default=3)
     a = ap.parse_args()
     from tipover_monitor.bag import analyze as A
 
-    print(f'{"bag":16s} {"duration":>9s} {"CLI wall":>9s} {"CLI x":>7s} {"core":>7s} '
-          f'{"core x":>7s} {"predictions":>12s}')
+    print(f'{"bag":16s} {"duration":>9s} {"CLI":>8s} {"CLI x":>6s} {"read+an.":>9s} '
+          f'{"x":>6s} {"analysis":>9s} {"x":>6s} {"predictions":>12s}')
     with tempfile.TemporaryDirectory() as tmp:
         for bag in a.bags:
             name = Path(bag).name
@@ -41,13 +48,15 @@ def main() -> int:
                            stdout=subprocess.DEVNULL)
             cli = time.perf_counter() - t0
             args = A.build_parser().parse_args([bag, '-o', f'{tmp}/{name}', '-q', '--no-report',
-                                                '-j', str(a.jobs)])
+                                                '--no-bag', '-j', str(a.jobs)])
             A.analyze(args)     # warm: imports, numba cache
-            args.overwrite = True
-            s = A.analyze(args)
-            print(f'{name:16s} {s.duration:8.1f}s {cli:8.2f}s {s.duration / cli:6.1f}x '
-                  f'{s.analysis_time:6.2f}s {s.duration / s.analysis_time:6.1f}x '
-                  f'{s.n_predictions:12d}')
+            runs = [A.analyze(args) for _ in range(max(1, a.repeat))]
+            ra = min(r.read_time + r.analysis_time for r in runs)
+            an = min(r.analysis_time for r in runs)
+            s = runs[0]
+            print(f'{name:16s} {s.duration:8.1f}s {cli:7.2f}s {s.duration / cli:5.1f}x '
+                  f'{ra:8.2f}s {s.duration / ra:5.1f}x {an:8.2f}s {s.duration / an:5.1f}x '
+                  f'{s.n_predictions:12d}', flush=True)
     return 0
 
 

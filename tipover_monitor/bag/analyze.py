@@ -172,11 +172,20 @@ class Inputs:
     raw: list[tuple[int, str, bytes]]                # (t_ns, topic, raw) of copied topics
     topics: dict[str, bagio.TopicInfo]
     odom: list[tuple[float, np.ndarray]]             # (stamp t, q1..q3 seed)
-    gt: list[tuple[float, list[float]]]
+    gt_raw: list[tuple[float, bytes]]                # (t, raw) sim/ground_truth, undecoded
     live_risk: list[tuple[float, int]]
     live_limits: list[tuple[float, tuple[float, float, float, float]]]
     n_invalid: int = 0
     n_rejected_cmd: int = 0
+    gt_decode: Callable[[bytes], Any] | None = None
+
+    def ground_truth(self) -> list[tuple[float, list[float]]]:
+        """(t, values) of sim/ground_truth: decoded only when asked (only the report plots
+        it; the report is drawn in a forked child, in parallel with the output bag)."""
+        if not self.gt_raw or self.gt_decode is None:
+            return []
+        dec = self.gt_decode
+        return [(t, [float(v) for v in dec(raw).data]) for t, raw in self.gt_raw]
 
 
 def _check_stamp(reader: bagio.BagReader, t: bagio.TopicInfo, i: int, stamp: float,
@@ -218,7 +227,7 @@ def read_inputs(reader: bagio.BagReader, ns: str, skip_invalid: bool, copy_input
     events: list[tuple[float, int, str, Any]] = []
     raw_out: list[tuple[int, str, bytes]] = []
     odom: list[tuple[float, np.ndarray]] = []
-    gts: list[tuple[float, list[float]]] = []
+    gts: list[tuple[float, bytes]] = []
     live_risk: list[tuple[float, int]] = []
     live_lim: list[tuple[float, tuple[float, float, float, float]]] = []
     last: dict[str, float] = {}
@@ -269,7 +278,7 @@ def read_inputs(reader: bagio.BagReader, ns: str, skip_invalid: bool, copy_input
                 continue
             events.append((now, 0, 'cmd', (vals3[0], vals3[1], stamp_ns)))
         elif gt is not None and t.name == gt.name:
-            gts.append((now, [float(v) for v in reader.decode(t, raw).data]))
+            gts.append((now, raw))
         elif t.name in live:
             kind = live[t.name]
             if kind == 'tipover/risk':
@@ -280,8 +289,9 @@ def read_inputs(reader: bagio.BagReader, ns: str, skip_invalid: bool, copy_input
     if not odom:
         raise BagDataError(f'{reader.path}: no valid base_odom measurement')
     t0 = reader.start_ns * 1e-9
+    gt_decode = None if gt is None else reader.decoder(gt)
     return Inputs(t0, reader.end_ns * 1e-9, events, raw_out, reader.topics, odom, gts,
-                  live_risk, live_lim, n_invalid, n_rej)
+                  live_risk, live_lim, n_invalid, n_rej, gt_decode)
 
 
 # --- the offline monitor -------------------------------------------------------------------
@@ -468,9 +478,11 @@ def compare_timelines(live: list[tuple[float, int]], offline: list[tuple[float, 
 class Summary:
     bag: str
     duration: float
-    wall_time: float = 0.0
-    analysis_time: float = 0.0
+    wall_time: float = 0.0       # the whole analyze() call: read, analysis, outputs
+    read_time: float = 0.0       # decoding and checking the bag's inputs
+    analysis_time: float = 0.0   # predictor (estimator, schedule, rollouts) + warning
     speedup: float = 0.0
+    output_time: float = 0.0     # output bag + PNG report
     workers: int = 1
     n_predictions: int = 0
     n_rollouts: int = 0
@@ -496,10 +508,12 @@ class Summary:
             return '-' if v is None else f'{v:{fmt}}{unit}'
         lines = [
             f'bag            {self.bag} ({self.duration:.1f} s)',
-            f'analysis       {self.wall_time:.2f} s wall ({self.speedup:.1f}x real time; '
-            f'{self.workers} rollout thread(s)); {self.n_predictions} predictions, '
-            f'{self.n_rollouts} '
-            f'with rollouts, {self.n_failed} failed, {self.n_stale} stale/no-state',
+            f'analysis       {self.wall_time:.2f} s wall ({self.speedup:.1f}x real time): read '
+            f'{self.read_time:.2f} s, predictor + warning {self.analysis_time:.2f} s '
+            f'({self.duration / max(self.analysis_time, 1e-9):.1f}x; {self.workers} rollout '
+            f'thread(s)), outputs {self.output_time:.2f} s',
+            f'predictions    {self.n_predictions}, {self.n_rollouts} with rollouts, '
+            f'{self.n_failed} failed, {self.n_stale} stale/no-state',
             f'first lift-off {f(self.first_lift_off)} {self.lift_off_edge} '
             f'(max lift {1e3 * self.max_lift:.1f} mm above the spring line)',
             f'min margin     {f(self.min_margin, ".3f", "")} at {f(self.min_margin_time)}',
@@ -637,9 +651,10 @@ def write_report(path: Path, overwrite: bool, inp: Inputs, preds: list[Predictio
     q = np.array([o[1] for o in inp.odom])
     _, hr, hf = lift_series(inp, kin)
     G = CV.GT
-    gt = np.array([g[1] for g in inp.gt if len(g[1]) >= len(CV.GT_FIELDS)]) if inp.gt else None
-    tg = np.array([g[0] for g in inp.gt if len(g[1]) >= len(CV.GT_FIELDS)]) - t0 \
-        if inp.gt else None
+    gts = inp.ground_truth()
+    gt = np.array([g[1] for g in gts if len(g[1]) >= len(CV.GT_FIELDS)]) if gts else None
+    tg = np.array([g[0] for g in gts if len(g[1]) >= len(CV.GT_FIELDS)]) - t0 \
+        if gts else None
     fig, ax = plt.subplots(7, 1, figsize=(10, 16), sharex=True)
     ax[0].plot(to, 1e3 * (q[:, 0] - q[0, 0]), label='skid q1 - q1(0)')
     ax[0].plot(to, 1e3 * (q[:, 1] - q[0, 1]), label='heave q2 - q2(0)')
@@ -719,8 +734,10 @@ def analyze(args: argparse.Namespace) -> Summary:
     with bagio.BagReader(bag) as reader:
         log(f'{bag}: {reader.duration:.1f} s, {sum(t.count for t in reader.topics.values())} '
             'messages')
+        t_rd = time.perf_counter()
         inp = read_inputs(reader, args.namespace, args.skip_invalid,
                           not args.no_inputs and not args.no_bag, log)
+        read_time = time.perf_counter() - t_rd
         # (feeding the predictor while the bag is decoded was measured slower: both are
         # GIL-bound Python, and the rollout threads' glue then waits for the GIL)
         t_an = time.perf_counter()
@@ -733,6 +750,7 @@ def analyze(args: argparse.Namespace) -> Summary:
         s = summarize(inp, preds, risks, kin, str(bag), reader.duration)
         s.workers = workers
         log(f'{len(preds)} predictions in {analysis_time:.2f} s')
+        t_out = time.perf_counter()
         title = f'{bag.name}: offline analysis'
         report_job = None
         if not args.no_report and not args.no_bag and args.jobs != 1 and fork_available():
@@ -762,6 +780,8 @@ def analyze(args: argparse.Namespace) -> Summary:
                 shutil.rmtree(out, ignore_errors=True)   # all outputs or none
             raise
     s.analysis_time = analysis_time
+    s.read_time = read_time
+    s.output_time = time.perf_counter() - t_out
     s.wall_time = time.perf_counter() - t_wall
     s.speedup = s.duration / s.wall_time if s.wall_time > 0 else math.inf
     if args.json:

@@ -19,7 +19,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 import contextlib
 from dataclasses import dataclass
 import os
@@ -431,6 +431,19 @@ class BagReader:
                     raise BagDataError(f'{self.path}: topic {t.name}: metadata.yaml says '
                                        f'{t.count} messages, the storage holds '
                                        f'{seen[t.name]} (truncated or edited bag)')
+
+    def decoder(self, t: TopicInfo) -> Callable[[bytes], Any]:
+        """``decode`` for topic ``t`` that stays usable after the reader is closed (it holds
+        the type store the bag's definitions were loaded into)."""
+        ts, path, name, msgtype = self.reader.typestore, self.path, t.name, t.msgtype
+
+        def dec(raw: bytes) -> Any:
+            try:
+                return ts.deserialize_cdr(raw, msgtype)
+            except Exception as exc:
+                raise BagDataError(f'{path}: topic {name}: cannot decode a {msgtype} '
+                                   f'message: {_why(exc)}') from exc
+        return dec
 
     def decode(self, t: TopicInfo, raw: bytes) -> Any:
         try:
