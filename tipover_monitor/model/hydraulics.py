@@ -51,6 +51,14 @@ def sqrt_r_prime(x, d):
 
 
 @kernel
+def sqrt_r_and_prime(x, d):
+    """(:func:`sqrt_r`, :func:`sqrt_r_prime`) at x, sharing the fourth root."""
+    r = x * x + d * d
+    q = math.sqrt(math.sqrt(r))
+    return x / q, (0.5 * x * x + d * d) / (r * q)
+
+
+@kernel
 def cylinder_length(theta, P, off):
     """Pin-to-pin length L (m) and dL/dtheta (m/rad) at joint angle theta (rad)."""
     return cylinder_length_cs(math.cos(theta), math.sin(theta), P, off)
@@ -84,21 +92,23 @@ def meter_in_demand(s, P, off):
 
 
 @kernel
-def _spool_flows(p_in, p_out, k_in, k_out, P):
+def _spool_flows(p_in, p_out, q_full, k_out, P):
     """Flows into the meter-in chamber and into the meter-out chamber (negative: out to
-    tank), each with its derivative with respect to that chamber's own pressure."""
+    tank), each with its derivative with respect to that chamber's own pressure. ``q_full``
+    is the meter-in flow at the full LS margin (k_share Q_max |e|)."""
     p_t, p_rel, dp_ls, dlam = P[K.PT], P[K.PRELIEF], P[K.DPLS], P[K.DPLAM]
     q_in = 0.0
     j_in = 0.0
     avail = p_rel - p_in  # the LS margin, capped by the relief; the load check stops back-flow
     if avail > dp_ls:
-        q_in = k_in * math.sqrt(dp_ls)
+        q_in = q_full
     elif avail > 0.0:
-        q_in = k_in * sqrt_r(avail, dlam)
-        j_in = -k_in * sqrt_r_prime(avail, dlam)
-    q_out = -k_out * sqrt_r(p_out - p_t, dlam)
-    j_out = -k_out * sqrt_r_prime(p_out - p_t, dlam)
-    return q_in, j_in, q_out, j_out
+        k_in = q_full / math.sqrt(dp_ls)
+        v, dv = sqrt_r_and_prime(avail, dlam)
+        q_in = k_in * v
+        j_in = -k_in * dv
+    v, dv = sqrt_r_and_prime(p_out - p_t, dlam)
+    return q_in, j_in, -k_out * v, -k_out * dv
 
 
 @kernel
@@ -116,19 +126,19 @@ def cylinder_rates_cs(c, sn, thetad, s, p_h, p_r, k_share, P, off, out):
     yd = dl * thetad
     stroke = P[off + K.STROKE]
     a_h, a_r = P[off + K.AH], P[off + K.AR]
-    p_t, p_rel, dp_ls = P[K.PT], P[K.PRELIEF], P[K.DPLS]
+    p_t, p_rel = P[K.PT], P[K.PRELIEF]
     e = opening(s, P, off)
     q_h = 0.0
     q_r = 0.0
     j_h = 0.0
     j_r = 0.0
     if e != 0.0:
-        k_in = k_share * P[off + K.QMAX] * abs(e) / math.sqrt(dp_ls)
+        q_full = k_share * P[off + K.QMAX] * abs(e)
         k_out = P[off + K.KOUT] * abs(e)
         if e > 0.0:  # P -> head, rod -> T
-            q_h, j_h, q_r, j_r = _spool_flows(p_h, p_r, k_in, k_out, P)
+            q_h, j_h, q_r, j_r = _spool_flows(p_h, p_r, q_full, k_out, P)
         else:  # P -> rod, head -> T
-            q_r, j_r, q_h, j_h = _spool_flows(p_r, p_h, k_in, k_out, P)
+            q_r, j_r, q_h, j_h = _spool_flows(p_r, p_h, q_full, k_out, P)
     # port relief, make-up (anti-cavitation) and piston leakage
     if p_h > p_rel:
         q_h -= P[K.KRELIEF] * (p_h - p_rel)
