@@ -123,6 +123,12 @@ def fill_hydraulic_state(msg: Any, x: np.ndarray, lengths: tuple[float, float],
 
 # --- messages -> measurement (predictor) ---------------------------------------------------
 
+def _finite(*arrays: np.ndarray) -> bool:
+    """All elements of these few-element arrays finite (a Python loop beats two numpy
+    reductions per array at this size; 100 Hz x 3 streams, and every sample of a bag)."""
+    return all(math.isfinite(v) for a in arrays for v in a.tolist())
+
+
 def joints_from_msg(msg: Any) -> tuple[np.ndarray, np.ndarray]:
     """(q4, q5), (qd4, qd5) from a JointState, by name. Raises ValueError if incomplete."""
     names = list(msg.name)
@@ -134,7 +140,7 @@ def joints_from_msg(msg: Any) -> tuple[np.ndarray, np.ndarray]:
         raise ValueError('joint_states: position/velocity shorter than name')
     pos = np.array([msg.position[i] for i in idx], float)
     vel = np.array([msg.velocity[i] for i in idx], float)
-    if not (np.all(np.isfinite(pos)) and np.all(np.isfinite(vel))):
+    if not _finite(pos, vel):
         raise ValueError('joint_states: non-finite values')
     return pos, vel
 
@@ -151,7 +157,7 @@ def base_from_msg(msg: Any) -> tuple[np.ndarray, np.ndarray]:
     vz = -s * bx + c * bz
     q = np.array([p.position.x, p.position.z, -pitch], float)
     qd = np.array([vx, vz, -tw.angular.y], float)
-    if not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))):
+    if not _finite(q, qd):
         raise ValueError('base_odom: non-finite values')
     return q, qd
 
@@ -160,7 +166,7 @@ def hydraulics_from_msg(msg: Any) -> tuple[np.ndarray, np.ndarray]:
     """spool (2,), pressures (4,) from a HydraulicState."""
     spool = np.array([msg.boom_spool, msg.stick_spool], float)
     pr = np.array([msg.boom_p_head, msg.boom_p_rod, msg.stick_p_head, msg.stick_p_rod], float)
-    if not (np.all(np.isfinite(spool)) and np.all(np.isfinite(pr))):
+    if not _finite(spool, pr):
         raise ValueError('hydraulic_state: non-finite values')
     return spool, pr
 
