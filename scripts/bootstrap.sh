@@ -260,7 +260,7 @@ step msgs "$MSGS_KEY" msgs_check msgs_run
 # node of the demo, each test subprocess, each bag tool) then compiles numba, matplotlib,
 # rclpy, ... from source again, ~2 s apiece. Compiled once here (~15 s), keyed on the installs.
 bytecode_run() {
-  "$VPY" -m compileall -q -j 0 "$SITE" >/dev/null
+  "$VPY" -m compileall -q -j 0 "$SITE"     # -q: only errors are printed (into the step log)
 }
 step bytecode "$MSGS_KEY" true bytecode_run
 
@@ -274,7 +274,10 @@ pkg_run() {
 }
 PKG_KEY="$(hash_inputs setup.py setup.cfg package.xml pyproject.toml resource)|$DEPS_KEY"
 step package "$PKG_KEY" pkg_check pkg_run
-# the working tree's own bytecode (0.1 s when up to date; see 4b)
-"$VPY" -m compileall -q -j 0 "$ROOT/tipover_monitor" >/dev/null
+# the working tree's own bytecode (0.1 s when up to date; see 4b). A file that does not compile
+# is not bootstrap's business: say so and go on, so ruff and pytest get to name the problem.
+if ! "$VPY" -m compileall -q -j 0 "$ROOT/tipover_monitor" >&2; then
+  say 'note: some files of tipover_monitor/ do not compile (see above); continuing'
+fi
 
 say "$(printf 'ready    %s (%s total)' "$VENV" "$(elapsed "$T_ALL")")"

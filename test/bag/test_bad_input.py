@@ -183,3 +183,16 @@ def test_bag_output_failure_leaves_no_report(small, tmp_path, capsys, jobs):
     err = capsys.readouterr().err
     assert rc == 6 and 'blocker/out' in err, err
     assert not rep.exists() and not list(tmp_path.glob('.*partial*'))
+
+
+def test_failed_overwrite_keeps_the_earlier_report(small, tmp_path, capsys):
+    """--overwrite, the new bag fails at once: the report child is stopped before it replaces
+    the earlier report, which stays as it was."""
+    (tmp_path / 'blocker').write_text('a file, not a folder')
+    rep = tmp_path / 'report.png'
+    rep.write_bytes(b'earlier report')
+    rc = analyze.main([str(small), '-o', str(tmp_path / 'blocker' / 'out'), '--report',
+                       str(rep), '--overwrite', '-q', '-j', '2'])
+    assert rc == 6, capsys.readouterr().err
+    assert rep.read_bytes() == b'earlier report'
+    assert not list(tmp_path.glob('.*partial*'))

@@ -46,3 +46,19 @@ def test_cancel_stops_a_running_child() -> None:
     t0 = time.monotonic()
     f.cancel()
     assert time.monotonic() - t0 < 10
+
+
+class _Odd(Exception):
+    """Pickles but does not unpickle (a custom __init__, like ModelDivergence(t, reason))."""
+
+    def __init__(self, t: float, reason: str) -> None:
+        super().__init__(f'{reason} at {t} s')
+
+
+def _raises_odd() -> None:
+    raise _Odd(1.5, 'diverged')
+
+
+def test_exception_that_does_not_unpickle_still_names_the_problem() -> None:
+    with pytest.raises(RuntimeError, match='diverged at 1.5 s'):
+        ForkedCall(_raises_odd).result(timeout=30)

@@ -638,6 +638,25 @@ def _report_tmp(path: Path, pid: int) -> Path:
     return path.with_name(f'.{path.name}.partial-{pid}.png')
 
 
+def _file_id(p: Path) -> tuple[int, int] | None:
+    try:
+        st = p.stat()
+    except OSError:
+        return None
+    return st.st_ino, st.st_mtime_ns
+
+
+def _discard_report_child(job: ForkedCall, report: Path,
+                          before: tuple[int, int] | None) -> None:
+    """Stop the report child and remove what it wrote: its temporary file, and the report
+    if it had already put a new one in place (an earlier report it did not replace stays)."""
+    job.cancel()
+    with contextlib.suppress(OSError):
+        _report_tmp(report, job.pid).unlink(missing_ok=True)
+        if _file_id(report) != before:
+            report.unlink(missing_ok=True)
+
+
 def write_report(path: Path, overwrite: bool, inp: Inputs, preds: list[PredictionOutcome],
                  risks: list[RiskOutcome], kin: Any, title: str) -> Path:
     import matplotlib
@@ -753,6 +772,7 @@ def analyze(args: argparse.Namespace) -> Summary:
         t_out = time.perf_counter()
         title = f'{bag.name}: offline analysis'
         report_job = None
+        report_before = _file_id(report)
         if not args.no_report and not args.no_bag and args.jobs != 1 and fork_available():
             # the report is drawn in a forked child while this process writes the bag
             report_job = ForkedCall(write_report, report, args.overwrite, inp, preds, risks,
@@ -763,9 +783,7 @@ def analyze(args: argparse.Namespace) -> Summary:
                                                'base_link', not args.no_inputs)))
         except BaseException:
             if report_job is not None:
-                report_job.cancel()
-                for p in (report, _report_tmp(report, report_job.pid)):
-                    p.unlink(missing_ok=True)   # all outputs or none
+                _discard_report_child(report_job, report, report_before)
             raise
     if not args.no_report:
         try:
@@ -775,6 +793,8 @@ def analyze(args: argparse.Namespace) -> Summary:
                 s.outputs.append(str(write_report(report, args.overwrite, inp, preds, risks,
                                                   kin, title)))
         except BaseException:
+            if report_job is not None:       # failed, died, or interrupted while waited for
+                _discard_report_child(report_job, report, report_before)
             if not args.no_bag:
                 import shutil
                 shutil.rmtree(out, ignore_errors=True)   # all outputs or none

@@ -40,18 +40,22 @@ class ForkedCall:
         """The child's return value; its exception re-raised here (or a RuntimeError naming
         how it died if it sent nothing)."""
         msg = None
+        why = ''
         if self._rx.poll(timeout):
             try:
                 msg = self._rx.recv()
             except EOFError:
                 msg = None
+            except Exception as exc:  # noqa: BLE001 - a result that does not unpickle
+                msg = None
+                why = f'; its result could not be received: {type(exc).__name__}: {exc}'
         self._proc.join(timeout=5.0 if msg is not None else timeout)
         if msg is None:
             if self._proc.is_alive():
                 self._proc.kill()
                 self._proc.join()
             raise RuntimeError(f'forked worker (pid {self._proc.pid}) ended without a result, '
-                               f'exit code {self._proc.exitcode}')
+                               f'exit code {self._proc.exitcode}{why}')
         ok, value = msg
         if ok:
             return value
@@ -70,7 +74,7 @@ def _child(tx: Any, fn: Callable[..., Any], args: tuple[Any, ...]) -> None:
     except BaseException as exc:  # noqa: BLE001 - everything goes back to the parent
         try:
             import pickle
-            pickle.dumps(exc)
+            pickle.loads(pickle.dumps(exc))   # both ways: a custom __init__ may not unpickle
             out = (False, exc)
         except Exception:  # noqa: BLE001 - an exception that does not pickle
             out = (False, RuntimeError(''.join(traceback.format_exception(exc)).strip()))
