@@ -98,6 +98,12 @@ def run_node(factory: Callable[[], Any], args: list[str] | None = None) -> int:
         rc = 2
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except RuntimeError:
+        # rclpy can raise from a wait set or a take that races the SIGINT/SIGTERM handler's
+        # context shutdown (seen once as "take_message" on a loaded machine): that is a clean
+        # stop. With the context still up it is a real error.
+        if rclpy.ok():
+            raise
     finally:
         if node is not None:
             node.destroy_node()
