@@ -45,6 +45,7 @@ scenario_player:
     scenario: pick_and_place
     rate: 50.0
     topic: valve_cmd
+    wait_for_nodes: [simulator, predictor]   # start once both have matched the topic
 
 limiter:
   ros__parameters:

@@ -131,8 +131,10 @@ def main(argv: list[str] | None = None) -> int:  # noqa: C901
                     ex.spin_once(timeout_sec=0.05)
                 topic = 'operator/valve_cmd' if limiter else 'valve_cmd'
                 t0 = time.monotonic()
+                listeners = '[limiter]' if limiter else '[simulator,predictor,demo_observer]'
                 player = _start(_node('scenario_player', f'scenario:={scen_name}',
-                                      f'topic:={topic}', 'tail:=1.5'),
+                                      f'topic:={topic}', 'tail:=1.5',
+                                      f'wait_for_nodes:={listeners}'),
                                 _log(logs, run_label, 'player'))
                 procs.append(player)
                 last_print = 0.0
@@ -156,11 +158,6 @@ def main(argv: list[str] | None = None) -> int:  # noqa: C901
         node.destroy_node()
         rclpy.try_shutdown()
 
-    base = next((r for r in results if r['run'] == 'aggressive'), None)
-    lim = next((r for r in results if r['run'] == 'aggressive_limited'), None)
-    if base and lim:
-        lim['task_cost'] = lim['reach_time'] - base['reach_time'] if math.isfinite(
-            lim['reach_time']) and math.isfinite(base['reach_time']) else math.nan
     _table(results)
     bag = _write_bag(out / 'bag', rec, types, serialize_message)
     png = _plot(out / 'report.png', results)
@@ -178,17 +175,42 @@ def _log(logs, run_label: str, name: str):
     return logs / f'{run_label}-{name}.log'
 
 
+def motion_delivered(scen, gt, GT) -> tuple[float, float]:  # noqa: ANN001
+    """How much of the operator's commanded motion reached the valves, and what the rest would
+    cost in time. The player replays the profile open loop: a limiter cannot make it slower,
+    only cut its commands, so the cost is the missing motion
+
+        delivered = int (|u_boom| + |u_stick|) dt applied / the same of the profile,
+        cost = (1 - delivered) * the profile's active time (|u| > 0.05),
+
+    i.e. the extra time an operator holding the profile's mean command would need (with a
+    load-sensing pump the cylinder speed follows the valve opening). Up to an overturn only
+    (the simulation then freezes): NaN, NaN for a run that overturned."""
+    import numpy as np
+
+    if not gt or any(d[GT['status']] != 0 for _, d in gt):
+        return math.nan, math.nan
+    dt_s = 0.01
+    prof = np.array([np.abs(scen.profile.at(t)).sum()
+                     for t in np.arange(0.0, scen.duration, dt_s)])
+    commanded = float(prof.sum()) * dt_s
+    active = float((prof > 0.05).sum()) * dt_s
+    t = np.array([g[0] for g in gt])
+    u = np.array([abs(d[GT['u_boom']]) + abs(d[GT['u_stick']]) for _, d in gt])
+    applied = float(np.sum(0.5 * (u[1:] + u[:-1]) * np.diff(t)))
+    if commanded <= 0.0:
+        return math.nan, math.nan
+    delivered = min(applied / commanded, 1.0)
+    return delivered, (1.0 - delivered) * active
+
+
 def _summarise(label, scen, cur, t0, GT):
     gt = [(t - t0, m.data) for t, m in cur.get('sim/ground_truth', []) if t >= t0]
     risk = [(t - t0, m) for t, m in cur.get('tipover/risk', []) if t >= t0]
     lifts = [t for t, d in gt if d[GT['lift_rear']] > 0]
     warn = [t for t, m in risk if 2 <= m.level <= 4]
     margins = [m.min_margin_predicted for _, m in risk if math.isfinite(m.min_margin_predicted)]
-    # task progress: time the boom first got within 0.02 rad of its lowest angle... use skid
-    # free proxy: time the commanded motion ended (player) is fixed; use the first time the
-    # stick spool closes after the last segment as the task end.
-    spool_active = [t for t, d in gt if abs(d[GT['spool_boom']]) > 0.05
-                    or abs(d[GT['spool_stick']]) > 0.05]
+    delivered, cost = motion_delivered(scen, gt, GT)
     return {
         'run': label, 'scenario': scen.name,
         'max_lift': max((d[GT['lift_rear']] for _, d in gt), default=math.nan),
@@ -196,21 +218,26 @@ def _summarise(label, scen, cur, t0, GT):
         'first_lift': lifts[0] if lifts else math.nan,
         'lead': (lifts[0] - warn[0]) if lifts and warn and warn[0] <= lifts[0] else math.nan,
         'upright': all(d[GT['status']] == 0 for _, d in gt),
-        'reach_time': spool_active[-1] if spool_active else math.nan,
-        'task_cost': math.nan,
+        'delivered': delivered,
+        'task_cost': cost,
         'gt': gt, 'risk': [(t, m.level if m.level < 250 else -1) for t, m in risk],
     }
 
 
 def _table(results) -> None:
     def f(v, fmt):
-        return '   -' if not isinstance(v, float) or not math.isfinite(v) else format(v, fmt)
+        if not isinstance(v, float) or not math.isfinite(v):
+            width = ''.join(ch for ch in fmt.split('.')[0] if ch.isdigit())
+            return '-'.rjust(int(width) if width else 4)
+        return format(v, fmt)
     print('\nrun                      max rear lift  min margin  warning lead  upright  '
-          'task time cost')
+          'motion delivered  task time cost')
     for r in results:
         print(f'{r["run"]:24s} {f(r["max_lift"] * 1e3, "9.1f")} mm  {f(r["min_margin"], "9.2f")}'
               f'  {f(r["lead"], "10.2f")} s  {"yes" if r["upright"] else "NO ":>7s}  '
-              f'{f(r["task_cost"], "+9.2f")} s')
+              f'{f(100 * r["delivered"], "13.0f")} %  {f(r["task_cost"], "+10.2f")} s')
+    print('(motion delivered: valve opening applied / the operator profile\'s; task time cost: '
+          'the time the missing motion takes at the profile\'s mean command; "-": overturned)')
 
 
 def _write_bag(path: Path, rec, types, serialize) -> Path:

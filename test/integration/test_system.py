@@ -70,8 +70,9 @@ def play(launch, probe, scenario, limiter=False):
     s = load_scenario(scenario)
     topic = 'operator/valve_cmd' if limiter else 'valve_cmd'
     t_start = time.monotonic()
+    listeners = '[limiter]' if limiter else '[simulator,predictor]'
     player = node(launch, 'scenario_player', f'scenario:={scenario}', f'topic:={topic}',
-                  'tail:=1.5')
+                  'tail:=1.5', f'wait_for_nodes:={listeners}')
     probe.wait_for(lambda: player.poll() is not None, s.duration + 20.0)
     assert player.poll() == 0, 'scenario player did not finish'
     return t_start

@@ -2,7 +2,9 @@
 """scenario_player: the operator stand-in. Plays a scenario's valve profile at ``rate`` Hz on
 ``topic`` (``valve_cmd``, or ``operator/valve_cmd`` in front of the limiter), then zeros for
 ``tail`` s and exits (``exit_when_done``). Time starts with the first published command, once
-the topic has a subscriber."""
+the topic has a subscriber and every node named in ``wait_for_nodes`` subscribes to it: DDS
+discovers each subscriber on its own, so a player that starts on the first match (say, the
+predictor) can play the first seconds to a plant that has not matched yet."""
 
 from __future__ import annotations
 
@@ -29,6 +31,11 @@ def make_node():
                                        lo=0.0, hi=60.0)
             self.exit_when_done = declare(self, 'exit_when_done', True, 'Exit after the tail')
             self.frame = declare(self, 'base_frame', 'base_link', 'Frame id of commands')
+            from rclpy.parameter import Parameter
+            self.wait_for = [n for n in (declare(
+                self, 'wait_for_nodes', Parameter.Type.STRING_ARRAY,
+                'Start only once these nodes (names, without namespace) subscribe to the '
+                'topic (default: any one subscriber)', read_only=True) or []) if n]
             try:
                 self.scenario = load_scenario(name)
             except ScenarioError as exc:
@@ -41,6 +48,17 @@ def make_node():
             self.get_logger().info(f'playing {self.scenario.name} ({self.scenario.duration} s) '
                                    f'on {self.pub.topic_name}')
 
+        def missing_subscribers(self) -> list[str]:
+            """What the start waits for: the named nodes not yet subscribed, or 'a
+            subscriber' while there is none."""
+            if self.pub.get_subscription_count() == 0:
+                return ['a subscriber'] + self.wait_for
+            if not self.wait_for:
+                return []
+            subs = {i.node_name for i in
+                    self.get_subscriptions_info_by_topic(self.pub.topic_name)}
+            return [n for n in self.wait_for if n not in subs]
+
         def tick(self) -> None:
             now = self.get_clock().now().nanoseconds * 1e-9
             if now - self.created < self.start_delay:
@@ -48,11 +66,12 @@ def make_node():
             if self.t0 is None:
                 # start the profile only once someone listens: commands published before
                 # discovery completes would be lost and the plant would play a shorter task
-                if self.pub.get_subscription_count() == 0:
+                missing = self.missing_subscribers()
+                if missing:
                     if now - self.created > 10.0 and not self.done:
                         self.get_logger().warning(
-                            f'no subscriber on {self.pub.topic_name} after 10 s; waiting',
-                            throttle_duration_sec=10.0)
+                            f'{self.pub.topic_name}: still waiting after 10 s for '
+                            f'{", ".join(missing)}', throttle_duration_sec=10.0)
                     return
                 self.t0 = now
             t = now - self.t0
