@@ -88,6 +88,11 @@ def test_state_topics_arrive_at_rate(launch_process, probe):
     probe.record('base_odom', Odometry)
     probe.record('hydraulic_state', HydraulicState)
     start_monitor(launch_process, probe)
+    # rates are measured once the probe has matched every publisher: DDS discovers each
+    # endpoint on its own, and a late match (a lost announcement is repeated only after
+    # seconds) would otherwise count as a slow topic (seen once: predictions "1.7 Hz")
+    ok = probe.wait_for(lambda: all(probe.msgs.values()), 20.0)
+    assert ok, {k: len(v) for k, v in probe.msgs.items()}
     counts0 = {k: len(v) for k, v in probe.msgs.items()}
     probe.spin_for(3.0)
     rates = {k: (len(v) - counts0[k]) / 3.0 for k, v in probe.msgs.items()}
