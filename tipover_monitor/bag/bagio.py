@@ -22,6 +22,7 @@ from __future__ import annotations
 from collections.abc import Callable, Iterable, Iterator, Sequence
 import contextlib
 from dataclasses import dataclass
+import functools
 import os
 from pathlib import Path
 import shutil
@@ -433,24 +434,21 @@ class BagReader:
                                        f'{seen[t.name]} (truncated or edited bag)')
 
     def decoder(self, t: TopicInfo) -> Callable[[bytes], Any]:
-        """``decode`` for topic ``t`` that stays usable after the reader is closed (it holds
-        the type store the bag's definitions were loaded into)."""
-        ts, path, name, msgtype = self.reader.typestore, self.path, t.name, t.msgtype
-
-        def dec(raw: bytes) -> Any:
-            try:
-                return ts.deserialize_cdr(raw, msgtype)
-            except Exception as exc:
-                raise BagDataError(f'{path}: topic {name}: cannot decode a {msgtype} '
-                                   f'message: {_why(exc)}') from exc
-        return dec
+        """:meth:`decode` for topic ``t`` that stays usable after the reader is closed (it
+        holds the type store the bag's definitions were loaded into)."""
+        return functools.partial(_decode, self.reader.typestore, self.path, t.name, t.msgtype)
 
     def decode(self, t: TopicInfo, raw: bytes) -> Any:
-        try:
-            return self.reader.deserialize(raw, t.msgtype)
-        except Exception as exc:
-            raise BagDataError(f'{self.path}: topic {t.name}: cannot decode a {t.msgtype} '
-                               f'message: {_why(exc)}') from exc
+        return _decode(self.reader.typestore, self.path, t.name, t.msgtype, raw)
+
+
+def _decode(typestore: Any, path: Any, topic: str, msgtype: str, raw: bytes) -> Any:
+    """One CDR message of a rosbag2 bag; a failure names the bag, topic and type."""
+    try:
+        return typestore.deserialize_cdr(raw, msgtype)
+    except Exception as exc:
+        raise BagDataError(f'{path}: topic {topic}: cannot decode a {msgtype} message: '
+                           f'{_why(exc)}') from exc
 
 
 def _why(exc: BaseException) -> str:

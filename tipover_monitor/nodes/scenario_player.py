@@ -13,6 +13,7 @@ from tipover_monitor.nodes._common import ConfigError, command_qos, declare, run
 
 def make_node():
     from rclpy.node import Node
+    from rclpy.parameter import Parameter
     from tipover_msgs.msg import ValveCommand
 
     from tipover_monitor.model.scenario import ScenarioError, load_scenario
@@ -31,7 +32,6 @@ def make_node():
                                        lo=0.0, hi=60.0)
             self.exit_when_done = declare(self, 'exit_when_done', True, 'Exit after the tail')
             self.frame = declare(self, 'base_frame', 'base_link', 'Frame id of commands')
-            from rclpy.parameter import Parameter
             self.wait_for = [n for n in (declare(
                 self, 'wait_for_nodes', Parameter.Type.STRING_ARRAY,
                 'Start only once these nodes (names, without namespace) subscribe to the '
