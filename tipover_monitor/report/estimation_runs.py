@@ -18,6 +18,16 @@ import math
 
 import numpy as np
 
+from tipover_monitor.monitor.codes import (
+    ESTIMATE_DEGRADED,
+    ESTIMATE_NO_STATE,
+    ESTIMATE_OK,
+    ESTIMATE_STALE,
+)
+
+ESTIMATE_NAMES = {ESTIMATE_OK: 'OK', ESTIMATE_NO_STATE: 'NO_STATE',
+                  ESTIMATE_DEGRADED: 'DEGRADED', ESTIMATE_STALE: 'STALE'}
+
 TICK = 0.01            # s, plant tick of the loop
 COMMAND_PERIOD = 0.02  # s, the operator stream
 EVAL_PERIOD = 0.04     # s, the predictor's 25 Hz
@@ -30,10 +40,16 @@ class Case:
     profile: str = 'realistic'
     plant: str = 'nominal'
     seed: int = 1
+    streams: tuple[str, ...] = ()     # the estimator's streams (empty: the predictor default)
+    cut: str = ''                     # a stream that stops ...
+    cut_after: float = math.inf       # ... from this time (s) on
 
     @property
     def label(self) -> str:
-        return f'{self.scenario} / {self.profile} / {self.plant}'
+        extra = f' / streams {"+".join(self.streams)}' if self.streams else ''
+        if self.cut:
+            extra += f' / {self.cut} stops at {self.cut_after:g} s'
+        return f'{self.scenario} / {self.profile} / {self.plant}{extra}'
 
 
 @dataclass(frozen=True)
@@ -48,7 +64,8 @@ class Series:
     slope: np.ndarray          # (n, 2) REP 103 (+ = ground falls to the front)
     payload: np.ndarray        # (n, 2)
     state_age: np.ndarray      # (n,) s
-    stale: np.ndarray          # (n,) bool: the predictor would report STALE_INPUT
+    stale: np.ndarray          # (n,) bool: no estimate to start from (NO_STATE, STALE)
+    status: np.ndarray         # (n,) the StateEstimate status (monitor.codes.ESTIMATE_*)
 
 
 @dataclass(frozen=True)
@@ -59,11 +76,12 @@ class Errors:
     heave_max_mm: float
     fn_rear_rms_kn: float
     fn_rear_max_kn: float
-    slope_err_mrad: float      # at the end
-    payload_err_pct: float     # at the end
+    slope_err_mrad: float      # at the last estimate
+    payload_err_pct: float     # at the last estimate
     payload_err_5s_pct: float
     state_age_ms: float        # mean
     stale_pct: float
+    status_pct: dict[str, float] = field(default_factory=dict)  # StateEstimate status: % time
 
 
 @dataclass(frozen=True)
@@ -89,19 +107,23 @@ def _errors(s: Series, t_first_lift: float) -> Errors:
         d = np.abs(a[sel, 0] - a[sel, 1])
         return float(d.max()) if d.size else math.nan
 
+    valid = np.flatnonzero(ok)
+    i_end = int(valid[-1]) if valid.size else len(s.t) - 1     # the last estimate given
     i5 = int(np.searchsorted(s.t, 5.0))
     i5 = min(i5, len(s.t) - 1)
-    true_m = s.payload[-1, 1]
+    true_m = s.payload[i_end, 1]
     return Errors(
         pitch_rms_mrad=1e3 * rms(s.pitch, before), pitch_max_mrad=1e3 * mx(s.pitch, before),
         heave_rms_mm=1e3 * rms(s.heave, before), heave_max_mm=1e3 * mx(s.heave, before),
         fn_rear_rms_kn=1e-3 * rms(s.fn_rear, before),
         fn_rear_max_kn=1e-3 * mx(s.fn_rear, before),
-        slope_err_mrad=1e3 * float(s.slope[-1, 0] - s.slope[-1, 1]),
-        payload_err_pct=100.0 * float(s.payload[-1, 0] - true_m) / max(true_m, 1.0),
+        slope_err_mrad=1e3 * float(s.slope[i_end, 0] - s.slope[i_end, 1]),
+        payload_err_pct=100.0 * float(s.payload[i_end, 0] - true_m) / max(true_m, 1.0),
         payload_err_5s_pct=100.0 * float(s.payload[i5, 0] - true_m) / max(true_m, 1.0),
         state_age_ms=1e3 * float(np.nanmean(s.state_age[ok])) if ok.any() else math.nan,
-        stale_pct=100.0 * float(np.mean(s.stale)))
+        stale_pct=100.0 * float(np.mean(s.stale)),
+        status_pct={ESTIMATE_NAMES[k]: 100.0 * float(np.mean(s.status == k))
+                    for k in sorted(set(s.status.tolist()))})
 
 
 def run_case(case: Case, predictor_settings: object | None = None) -> CaseResult:
@@ -118,6 +140,7 @@ def run_case(case: Case, predictor_settings: object | None = None) -> CaseResult
     from tipover_monitor.plant.config import SimulatorConfig
     from tipover_monitor.plant.simulation import TRUTH
     from tipover_monitor.plant.truth import Truth
+    from tipover_monitor.settings.schema import with_values
 
     t_wall = time.perf_counter()
     scen = load_scenario(case.scenario)
@@ -126,7 +149,10 @@ def run_case(case: Case, predictor_settings: object | None = None) -> CaseResult
         seed=case.seed))
     cfg = predictor_settings if isinstance(predictor_settings, PredictorConfig) else \
         PredictorConfig()
+    if case.streams:
+        cfg = with_values(cfg, {'estimator.streams': case.streams}, where=case.label)
     cyc = PredictorCycle(cfg)
+    status: list[int] = []
     truth: dict[int, Truth] = {}
     rows: list[tuple[float, ...]] = []
     stale: list[bool] = []
@@ -151,17 +177,20 @@ def run_case(case: Case, predictor_settings: object | None = None) -> CaseResult
                 if not math.isfinite(t_first_lift) and (d.sample.lift_rear > 0.0
                                                         or d.sample.lift_front > 0.0):
                     t_first_lift = d.t
-            else:
+            elif not (d.stream == case.cut and d.t >= case.cut_after):
                 cyc.add_sample(d.sample, d.t)
         if k % every_eval or k * TICK < 0.5:
             continue
         tr = truth.get(k)
         if tr is None:
             continue
+        e_status = cyc.estimate(t).status
+        status.append(e_status)
         job = cyc.plan(t)
         true = (tr.pitch, tr.heave, tr.normal_force_rear, tr.normal_force_front,
                 tr.ground_slope, tr.payload)
-        if not isinstance(job, RolloutJob) or job.outcome.status != STATUS_OK:
+        if (e_status in (ESTIMATE_NO_STATE, ESTIMATE_STALE) or not isinstance(job, RolloutJob)
+                or job.outcome.status != STATUS_OK):
             stale.append(True)
             rows.append((t, *(math.nan,) * 6, *true, cyc.est.state_age(t)))
             continue
@@ -173,6 +202,7 @@ def run_case(case: Case, predictor_settings: object | None = None) -> CaseResult
     a = np.array(rows, dtype=float)
     series = Series(t=a[:, 0], pitch=a[:, [1, 7]], heave=a[:, [2, 8]], fn_rear=a[:, [3, 9]],
                     fn_front=a[:, [4, 10]], slope=a[:, [5, 11]], payload=a[:, [6, 12]],
-                    state_age=a[:, 13], stale=np.array(stale, dtype=bool))
+                    state_age=a[:, 13], stale=np.array(stale, dtype=bool),
+                    status=np.array(status, dtype=int))
     return CaseResult(case, series, _errors(series, t_first_lift), float(setup.payload),
                       t_first_lift, dict(cyc.gate.counts()), time.perf_counter() - t_wall)
