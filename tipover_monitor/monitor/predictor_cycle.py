@@ -10,20 +10,26 @@ bag's receive time offline, the harness's virtual clock).
   rebuild; the held command (zero after ``command_timeout``). Returns a :class:`RolloutJob` or
   a finished :class:`PredictionOutcome`;
 * :func:`compute` (expensive, pure given the job): nominal rollout, the stop rollout (worse of
-  hold and stop), what-if variants when the nominal is not clearly safe.
+  hold and stop), and when that is not clearly safe the limit search
+  (``monitor/limit_search.py``: the largest admissible command per worsening direction, the
+  braking profile, whether the operator's stop needs shaping) on the model and its ensemble.
 """
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from collections.abc import Callable
 import math
+import threading
 import time
 from typing import Any
 
 import numpy as np
 
+from tipover_monitor.monitor import limit_search as LS
 from tipover_monitor.monitor.codes import (
     EDGE_NONE,
+    EDGE_REAR,
     ESTIMATE_DEGRADED,
     ESTIMATE_NO_STATE,
     ESTIMATE_OK,
@@ -45,7 +51,7 @@ from tipover_monitor.monitor.outcomes import (
 from tipover_monitor.monitor.samples import Sample, stream_of
 
 MAX_MODEL_SLOPE = 0.3   # rad: the steepest ground the model takes (model/params: 20 degrees)
-MOVING = 1e-3          # |u| above this counts as a commanded motion
+MOVING = LS.MOVING     # |u| above this counts as a commanded motion
 COMMAND_CHANGE = 1e-3  # normalized command: smaller changes do not trigger their own cycle
 
 
@@ -240,10 +246,15 @@ def make_model_predictor(cfg: PredictorConfig, payload: float, slope: float = 0.
 
 
 def compute(pred: Any, job: RolloutJob, cfg: PredictorConfig) -> PredictionOutcome:
-    """Nominal + stop rollout + what-ifs from ``job`` on the Predictor ``pred``.
+    """Nominal + stop rollout + the limit search from ``job`` on the Predictor ``pred``.
 
-    ``pred`` must be built for ``job.model_payload`` and ``job.model_slope``. A diverged model
-    -> STATUS_FAILED."""
+    ``pred`` must be built for ``job.model_payload`` and ``job.model_slope``. The nominal
+    rollout holds the command over the horizon and the stop rollout zeroes it (the warning
+    takes the worse: "if you keep this up"); when that is not clearly safe (an unload, or a min
+    margin below ``what_if_margin``) the limit search (``monitor/limit_search.py``) finds the
+    largest admissible command per worsening direction, the braking profile and whether the
+    operator's stop needs shaping, on the model and its ensemble. A diverged model ->
+    STATUS_FAILED."""
     from tipover_monitor.model import ModelDivergence
 
     out = job.outcome
@@ -253,6 +264,7 @@ def compute(pred: Any, job: RolloutJob, cfg: PredictorConfig) -> PredictionOutco
         min_margin, t_unload, edge = p.min_margin, p.t_unload, p.unload_edge
         t_lift, lift_edge = p.t_lift, p.lift_edge
         overturn = p.status == 'overturned'
+        rear_at_risk = bool(np.nanmin(p.fn_rear) <= np.nanmin(p.fn_front))
         if cfg.stop_rollout and np.any(np.abs(u) > MOVING):
             # the operator will stop at some point: the stop transient (boom deceleration) is
             # what often tips; take the worse of hold and stop
@@ -263,12 +275,14 @@ def compute(pred: Any, job: RolloutJob, cfg: PredictorConfig) -> PredictionOutco
                 t_unload, edge = ps.t_unload, ps.unload_edge
             if math.isfinite(ps.t_lift) and not ps.t_lift >= t_lift:
                 t_lift, lift_edge = ps.t_lift, ps.lift_edge
-        wis = []
-        if math.isfinite(t_unload) or min_margin < cfg.what_if_margin:
-            variants = [(a, 1 if u[a] > 0 else -1, s) for a in (0, 1)
-                        if abs(u[a]) > MOVING for s in cfg.what_if_scales]
-            if variants:
-                wis = pred.what_if(x0, u, variants)
+        wis: list[WhatIfResult] = []
+        search_cfg = cfg.limit_search
+        if search_cfg.enabled and (math.isfinite(t_unload) or min_margin < cfg.what_if_margin):
+            if math.isfinite(t_unload):
+                rear_at_risk = edge == EDGE_REAR
+            res = LS.search(ensemble(pred, job, cfg, rear_at_risk), x0, u, rear_at_risk,
+                            1.0 / cfg.rate + search_cfg.act_latency, search_cfg)
+            wis = LS.search_entries(res, u)
     except ModelDivergence as exc:
         out.status = STATUS_FAILED
         out.status_detail = f'model diverged: {exc}'
@@ -292,7 +306,70 @@ def compute(pred: Any, job: RolloutJob, cfg: PredictorConfig) -> PredictionOutco
     out.zmp_max = float(zmp.max()) if zmp.size else math.nan
     kin = pred.machine.params.kinematics
     out.support_rear, out.support_front = -kin.br, kin.bf
-    out.what_ifs = [WhatIfResult(int(w.actuator), int(w.direction), float(w.scale),
-                                 float(w.min_margin), float(w.t_unload))
-                    for w in wis]
+    out.what_ifs = wis
     return out
+
+
+_MEMBERS: OrderedDict[tuple[Any, ...], Any] = OrderedDict()
+MAX_MEMBERS = 8     # ensemble models kept (a few payload grid values around the estimate)
+
+
+def _member(cfg: PredictorConfig, payload: float, slope: float) -> Any:
+    """The model for an ensemble payload, built once and shared by every cycle (LRU)."""
+    key = (cfg.machine, cfg.friction, cfg.horizon, cfg.dt, cfg.sample_period, payload, slope)
+    with _MEMBERS_LOCK:
+        if key in _MEMBERS:
+            _MEMBERS.move_to_end(key)
+            return _MEMBERS[key]
+    pred = make_model_predictor(cfg, payload, slope)
+    with _MEMBERS_LOCK:
+        _MEMBERS[key] = pred
+        while len(_MEMBERS) > MAX_MEMBERS:
+            _MEMBERS.popitem(last=False)
+    return pred
+
+
+_MEMBERS_LOCK = threading.Lock()
+
+
+def ensemble(pred: Any, job: RolloutJob, cfg: PredictorConfig,
+             rear_at_risk: bool | None = None) -> list[Any]:
+    """``pred`` and, with a ``limit_search.payload_spread``, the same model with a heavier and
+    a lighter payload: beyond both the model's payload and the current estimate (which differ
+    until the estimate is valid, or between rebuilds) by the spread, on a grid of
+    ``payload_step`` kg (built once per grid value and shared). With the edge at risk known,
+    only the worse side: the heavier payload when the rear edge is at risk (the load at the
+    grapple is ahead of the machine's centre in every working pose: more of it tips it
+    forward), the lighter one for the front edge (``test/filter/test_search.py`` checks the
+    order on rollouts)."""
+    sc = cfg.limit_search
+    if sc.payload_spread <= 0.0 and sc.payload_spread_min <= 0.0:
+        return [pred]
+    m0 = job.model_payload
+    est = job.outcome.payload_estimate
+    est = est if math.isfinite(est) and est >= 0.0 else m0
+    lo, hi = min(m0, est), max(m0, est)
+    q = sc.payload_step
+    heavy = math.ceil((hi + max(sc.payload_spread * hi, sc.payload_spread_min)) / q) * q
+    light = max(0.0, math.floor((lo - max(sc.payload_spread * lo, sc.payload_spread_min)) / q)
+                * q)
+    sides = (heavy, light) if rear_at_risk is None else (heavy,) if rear_at_risk else (light,)
+    return [pred] + [_member(cfg, m, job.model_slope) for m in sides if m != m0]
+
+
+def warm_up_search(cycle: PredictorCycle) -> float:
+    """Run the limit search once on the cycle's model and its ensemble for the payload prior
+    (a fast extension from the folded pose), so that the node's first real search neither
+    compiles nor builds models; returns seconds."""
+    from tipover_monitor.model.equilibrium import rest_state
+
+    t0 = time.perf_counter()
+    cfg = cycle.cfg
+    out = PredictionOutcome(status=STATUS_OK, status_detail='', stamp=0.0, horizon=cfg.horizon,
+                            sample_period=cfg.sample_period,
+                            payload_estimate=cycle.model_payload, command=(-0.5, 0.8))
+    job = RolloutJob(out, rest_state(cycle.machine, 0.9, -2.4), np.array([-0.5, 0.8]),
+                     cycle.model_payload, cycle.model_slope)
+    LS.search(ensemble(cycle.pred, job, cfg), job.x0, job.u, True,
+              1.0 / cfg.rate + cfg.limit_search.act_latency, cfg.limit_search)
+    return time.perf_counter() - t0

@@ -11,10 +11,11 @@ machine's ranges); a rejected or silent stream, or a state older than ``input_ti
 the prediction STATUS_STALE_INPUT. The estimator fuses each sample at its own stamp and brings
 the state forward to the cycle time (``monitor/estimator.py``). Topics are renamed the ROS way
 (``-r joint_states:=/arm/joint_states``); every subscription's QoS can be overridden by
-parameters (``qos_overrides./valve_cmd.subscription.reliability:=best_effort``). What-if
-variants (the commanded direction of each moving actuator scaled by ``what_if_scales``) run
-only when the nominal rollout is not clearly safe. The payload comes from the pressures; the
-model is rebuilt when the payload or slope estimate moves beyond its threshold.
+parameters (``qos_overrides./valve_cmd.subscription.reliability:=best_effort``). When the
+nominal rollout is not clearly safe the limit search (``monitor/limit_search.py``) finds the
+largest admissible command per worsening direction, the braking profile and whether the
+operator's stop needs shaping, and publishes them as what-if entries. The payload comes from
+the pressures; the model is rebuilt when the payload or slope estimate moves beyond its threshold.
 
 The per-cycle logic is :mod:`tipover_monitor.monitor.predictor_cycle` (shared with the offline
 analyzer ``bag_analyze``); this node converts messages and keeps the clock.
@@ -84,7 +85,10 @@ class PredictorNode(Node):
             raise ConfigError(f'predictor model: {exc}') from exc
         # compile (or load from numba's cache) every kernel before the first cycle, so the
         # first predictions do not overrun
-        self.get_logger().info(f'kernels ready in {warm_up(self.cycle.machine):.2f} s')
+        from tipover_monitor.monitor.predictor_cycle import warm_up_search
+
+        self.get_logger().info(f'kernels ready in {warm_up(self.cycle.machine):.2f} s (limit '
+                               f'search {warm_up_search(self.cycle):.2f} s)')
         self.n_pred = 0
         self.n_fail = 0
         self.n_cmd_rejected = 0
