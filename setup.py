@@ -48,6 +48,7 @@ setup(
             'bag_replay = tipover_monitor.bag.replay:main',
             'bag_analyze = tipover_monitor.bag.analyze:main',
             'validation_report = tipover_monitor.report.validation:main',
+            'estimation_report = tipover_monitor.report.estimation:main',
         ],
     },
 )

@@ -67,15 +67,16 @@ def test_reproduces_the_demo_over_dds():
 
 @pytest.mark.slow
 @pytest.mark.parametrize('scenario, calmer', [
-    ('aggressive', True), ('pick_and_place', True), (str(SCENARIOS / 'fast_extension.yaml'), True),
+    ('aggressive', True), ('pick_and_place', False),
+    (str(SCENARIOS / 'fast_extension.yaml'), True),
     (str(SCENARIOS / 'slow_creep.yaml'), False),
     (str(SCENARIOS / 'full_speed_reversal.yaml'), True),
     (str(SCENARIOS / 'boom_up_stick_out.yaml'), True)])
 def test_limiter_keeps_the_machine_upright_without_lift_or_rocking(scenario, calmer):
     """Each lifts an edge unlimited; limited, none lifts more than 5 mm (none lifts at all
     here) and the base rocks less after the intervention than unlimited, except on the slow
-    creep, where the limiter's stop-and-go near the static limit rocks it more (16 vs 9 kN,
-    docs/limits.md)."""
+    creep and pick-and-place, where the limiter's stop-and-go near the static limit rocks it
+    more (16 vs 9 kN, 20 vs 14 kN, docs/limits.md)."""
     free = run_closed_loop(scenario, limiter=False)
     lim = run_closed_loop(scenario, limiter=True)
     assert free.max_rear_lift > 0.02

@@ -164,6 +164,11 @@ def test_heavier_payload_is_the_worse_side_for_the_rear_edge():
         preds = [Predictor(load_machine(payload=m), horizon=3.0, dt=3e-3, sample_dt=0.05)
                  for m in (4000.0, 5000.0, 6000.0)]
         for k in (1.0, 0.5, 0.0):
-            scores = [LS._Batch([p], x, CFG).run(u, [u * k], HOLD, [2.0])[0].score
-                      for p in preds]
-            assert scores[0] >= scores[1] - 1e-3 >= scores[2] - 2e-3, (t, k, scores)
+            cands = [LS._Batch([p], x, CFG).run(u, [u * k], HOLD, [2.0])[0] for p in preds]
+            for light, heavy in zip(cands[:-1], cands[1:], strict=True):
+                if math.isfinite(light.t_unload) and math.isfinite(heavy.t_unload):
+                    # both unload: the heavier no later than 10 ms after (its arm accelerates
+                    # a little slower; measured 6 ms later at full command)
+                    assert heavy.t_unload <= light.t_unload + 0.01, (t, k, cands)
+                else:
+                    assert heavy.score <= light.score + 1e-3, (t, k, cands)

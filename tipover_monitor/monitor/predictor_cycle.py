@@ -355,21 +355,3 @@ def ensemble(pred: Any, job: RolloutJob, cfg: PredictorConfig,
                 * q)
     sides = (heavy, light) if rear_at_risk is None else (heavy,) if rear_at_risk else (light,)
     return [pred] + [_member(cfg, m, job.model_slope) for m in sides if m != m0]
-
-
-def warm_up_search(cycle: PredictorCycle) -> float:
-    """Run the limit search once on the cycle's model and its ensemble for the payload prior
-    (a fast extension from the folded pose), so that the node's first real search neither
-    compiles nor builds models; returns seconds."""
-    from tipover_monitor.model.equilibrium import rest_state
-
-    t0 = time.perf_counter()
-    cfg = cycle.cfg
-    out = PredictionOutcome(status=STATUS_OK, status_detail='', stamp=0.0, horizon=cfg.horizon,
-                            sample_period=cfg.sample_period,
-                            payload_estimate=cycle.model_payload, command=(-0.5, 0.8))
-    job = RolloutJob(out, rest_state(cycle.machine, 0.9, -2.4), np.array([-0.5, 0.8]),
-                     cycle.model_payload, cycle.model_slope)
-    LS.search(ensemble(cycle.pred, job, cfg), job.x0, job.u, True,
-              1.0 / cfg.rate + cfg.limit_search.act_latency, cfg.limit_search)
-    return time.perf_counter() - t0

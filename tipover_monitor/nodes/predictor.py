@@ -85,10 +85,11 @@ class PredictorNode(Node):
             raise ConfigError(f'predictor model: {exc}') from exc
         # compile (or load from numba's cache) every kernel before the first cycle, so the
         # first predictions do not overrun
-        from tipover_monitor.monitor.predictor_cycle import warm_up_search
+        from tipover_monitor.monitor.warm_up import warm_up_estimator, warm_up_search
 
         self.get_logger().info(f'kernels ready in {warm_up(self.cycle.machine):.2f} s (limit '
-                               f'search {warm_up_search(self.cycle):.2f} s)')
+                               f'search {warm_up_search(self.cycle):.2f} s, estimator '
+                               f'{warm_up_estimator(self.cycle):.2f} s)')
         self.n_pred = 0
         self.n_fail = 0
         self.n_cmd_rejected = 0

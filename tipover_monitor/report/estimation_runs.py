@@ -43,12 +43,15 @@ class Case:
     streams: tuple[str, ...] = ()     # the estimator's streams (empty: the predictor default)
     cut: str = ''                     # a stream that stops ...
     cut_after: float = math.inf       # ... from this time (s) on
+    monitor: tuple[tuple[str, object], ...] = ()   # predictor settings (ROS names) changed
 
     @property
     def label(self) -> str:
         extra = f' / streams {"+".join(self.streams)}' if self.streams else ''
         if self.cut:
             extra += f' / {self.cut} stops at {self.cut_after:g} s'
+        if self.monitor:
+            extra += ' / monitor ' + ', '.join(f'{k}={v}' for k, v in self.monitor)
         return f'{self.scenario} / {self.profile} / {self.plant}{extra}'
 
 
@@ -58,7 +61,7 @@ class Series:
 
     t: np.ndarray
     pitch: np.ndarray          # (n, 2): estimate, truth (REP 103: -q3, relative to the ground)
-    heave: np.ndarray          # (n, 2)
+    heave: np.ndarray          # (n, 2) above each machine's undeformed spring line (q2 - x0)
     fn_rear: np.ndarray        # (n, 2)
     fn_front: np.ndarray       # (n, 2)
     slope: np.ndarray          # (n, 2) REP 103 (+ = ground falls to the front)
@@ -149,9 +152,15 @@ def run_case(case: Case, predictor_settings: object | None = None) -> CaseResult
         seed=case.seed))
     cfg = predictor_settings if isinstance(predictor_settings, PredictorConfig) else \
         PredictorConfig()
+    changes: dict[str, object] = dict(case.monitor)
     if case.streams:
-        cfg = with_values(cfg, {'estimator.streams': case.streams}, where=case.label)
+        changes['estimator.streams'] = case.streams
+    if changes:
+        cfg = with_values(cfg, changes, where=case.label)
     cyc = PredictorCycle(cfg)
+    # heave is compared above each machine's spring line: a plant whose spring-top height x0
+    # is not the model's stands that much higher or lower with the same deflection
+    x0_plant = float(setup.machine.params.kinematics.x0)
     status: list[int] = []
     truth: dict[int, Truth] = {}
     rows: list[tuple[float, ...]] = []
@@ -187,7 +196,7 @@ def run_case(case: Case, predictor_settings: object | None = None) -> CaseResult
         e_status = cyc.estimate(t).status
         status.append(e_status)
         job = cyc.plan(t)
-        true = (tr.pitch, tr.heave, tr.normal_force_rear, tr.normal_force_front,
+        true = (tr.pitch, tr.heave - x0_plant, tr.normal_force_rear, tr.normal_force_front,
                 tr.ground_slope, tr.payload)
         if (e_status in (ESTIMATE_NO_STATE, ESTIMATE_STALE) or not isinstance(job, RolloutJob)
                 or job.outcome.status != STATUS_OK):
@@ -197,7 +206,8 @@ def run_case(case: Case, predictor_settings: object | None = None) -> CaseResult
         x = job.x0
         ground_forces(x[0:5], x[5:10], x[10], x[11], cyc.pred.machine.P, g)
         stale.append(False)
-        est = (-x[2], x[1], g[FN_R], g[FN_F], -cyc.est.slope, cyc.est.payload_estimate)
+        est = (-x[2], x[1] - cyc.machine.params.kinematics.x0, g[FN_R], g[FN_F],
+               -cyc.est.slope, cyc.est.payload_estimate)
         rows.append((t, *est, *true, cyc.est.state_age(t)))
     a = np.array(rows, dtype=float)
     series = Series(t=a[:, 0], pitch=a[:, [1, 7]], heave=a[:, [2, 8]], fn_rear=a[:, [3, 9]],

@@ -1,0 +1,134 @@
+# SPDX-License-Identifier: Apache-2.0
+"""Regenerate docs/estimation.md and its figures: the estimator against the plant's truth.
+
+Runs the monitor's estimator (the predictor's input gate + ``monitor/estimator.py``, exactly
+as the node runs them) on the plant's sensor streams, ROS-free on a virtual clock
+(``report/estimation_runs.py``), and compares the state the rollouts would start from with the
+truth:
+
+  1. the scenarios with the perfect and the realistic sensor profile (nominal plant);
+  2. the realistic profile on plants that are not the model (``config/plants/``);
+  3. the degraded modes: the estimator without the IMU (on the nominal plant and on one whose
+     springs are not the model's), and each stream stopping in the middle of the run (what
+     the monitor still knows, and when it says so);
+  4. figures (estimate vs truth: pitch, rear normal force, payload) and the markdown.
+
+Every number in the markdown is computed by this run (a few minutes on 2 cores; --quick a few
+seconds). Output: OUT/estimation.md and OUT/figures/estimation_*.png.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as _dt
+import math
+from pathlib import Path
+import sys
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from tipover_monitor.report.estimation_runs import Case, CaseResult
+
+N_STAGES = 4
+SCENARIOS = ('pick_and_place', 'aggressive', 'work_cycle', 'slow_safe')
+PLANTS = ('heavy_stick', 'hydraulics_slow', 'low_friction', 'payload_com_offset', 'slope_5deg',
+          'soft_springs', 'stiff_springs', 'x0_low', 'x0_high', 'campaign_spread')
+CUT_AT = 6.0   # s: the stream that stops in the degraded cases
+
+
+def parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog='estimation_report', description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter,
+                                 epilog='Also: python -m tipover_monitor.report.estimation. '
+                                        'Exit 0 when the report is written.')
+    ap.add_argument('--out', default='docs', metavar='DIR',
+                    help='output directory for estimation.md and figures/ (default: docs)')
+    ap.add_argument('--quick', action='store_true',
+                    help='one case per stage (for the test); the committed report is the '
+                         'full run')
+    return ap
+
+
+def cases(quick: bool) -> dict[str, list[Case]]:
+    """The cases of each stage."""
+    from tipover_monitor.report.estimation_runs import Case
+
+    scen = SCENARIOS[:1] if quick else SCENARIOS
+    plants = PLANTS[:1] if quick else PLANTS
+    degraded = [Case('pick_and_place', streams=('joints', 'hydraulics'))]
+    if not quick:
+        degraded += [Case('pick_and_place', cut='hydraulics', cut_after=CUT_AT),
+                     Case('pick_and_place', cut='imu', cut_after=CUT_AT),
+                     Case('pick_and_place', cut='joints', cut_after=CUT_AT),
+                     # what the IMU is for: a plant whose springs are not the model's
+                     Case('pick_and_place', plant='soft_springs'),
+                     Case('pick_and_place', plant='soft_springs', streams=('joints', 'hydraulics'))]
+    return {
+        'profiles': [Case(s, p) for s in scen for p in ('perfect', 'realistic')],
+        'plants': [Case('pick_and_place', 'realistic', p) for p in plants] + ([] if quick else [
+            # the slope plant stands on the high friction set (the nominal one cannot hold a
+            # machine on 5 deg): the monitor configured for that ground as well
+            Case('pick_and_place', 'realistic', 'slope_5deg', monitor=(('friction', 'high'),))]),
+        'degraded': degraded,
+    }
+
+
+def _run_stage(log, key: str, title: str, todo: list[Case]) -> list[CaseResult]:  # noqa: ANN001
+    from tipover_monitor.report.estimation_runs import run_case
+
+    log.stage(key, title)
+    out = []
+    for i, c in enumerate(todo, 1):
+        r = run_case(c)
+        e = r.errors
+        log.step(i, len(todo), f'{c.label}: pitch rms {e.pitch_rms_mrad:.2f} mrad, F_rear rms '
+                               f'{e.fn_rear_rms_kn:.1f} kN, payload {e.payload_err_pct:+.1f} %, '
+                               f'stale {e.stale_pct:.0f} % ({r.wall_s:.1f} s)')
+        out.append(r)
+    worst = max((r.errors.fn_rear_rms_kn for r in out if math.isfinite(r.errors.fn_rear_rms_kn)),
+                default=math.nan)
+    log.done(f'{len(out)} cases, worst F_rear rms {worst:.1f} kN')
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    # numba, the plant and matplotlib load only once the arguments are good
+    from tipover_monitor.report.estimation_markdown import write_markdown
+    from tipover_monitor.report.figures.estimation import plot_case, plot_plants
+    from tipover_monitor.report.progress import Progress
+    from tipover_monitor.report.validation import git_rev
+
+    out = Path(args.out)
+    figs = out / 'figures'
+    try:
+        figs.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        print(f'estimation_report: cannot write to {out}: {exc}', file=sys.stderr)
+        return 2
+    log = Progress(N_STAGES)
+    todo = cases(args.quick)
+    res = {
+        'profiles': _run_stage(log, 'profiles', 'scenarios x perfect / realistic sensors',
+                               todo['profiles']),
+        'plants': _run_stage(log, 'plants', 'realistic sensors on plants that are not the model',
+                             todo['plants']),
+        'degraded': _run_stage(log, 'degraded', 'degraded modes', todo['degraded']),
+    }
+    log.stage('figures', 'figures and markdown')
+    written = []
+    for r in res['profiles']:
+        if r.case.profile == 'realistic' and r.case.scenario in ('pick_and_place', 'aggressive'):
+            written.append(plot_case(r, figs))
+    if res['plants']:
+        written.append(plot_plants(res['plants'], figs))
+    md = write_markdown(out / 'estimation.md', res, written,
+                        rev=git_rev(), runtime=log.elapsed, quick=args.quick,
+                        date=_dt.date.today().isoformat())
+    log.done(f'{md} and {len(written)} figures')
+    print(f'estimation_report: wrote {md} ({log.elapsed:.0f} s)')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
