@@ -85,3 +85,39 @@ def joint_update(js: Array, Jp: Array, q: Array, qd: Array, has_qd: bool, var_q:
         kalman_update(s, P, y, H, R, np.inf, ALL3)
         js[j] = s
         Jp[j] = P
+
+
+@njit(cache=True, nogil=True, error_model='numpy')
+def write_arm(js: Array, x: Array, strokes: Array) -> None:
+    """The arm tracker's angles and rates (``js[j] = q, qd, qdd``) into the state (q4, q5 at
+    x[3:5], their rates at x[8:10]), each angle clamped to its cylinder's stroke
+    (``strokes[j] = lo, hi`` rad) and a rate into the stop set to zero."""
+    for j in range(2):
+        lo, hi = strokes[j, 0], strokes[j, 1]
+        q, qd = js[j, 0], js[j, 1]
+        if q < lo or q > hi:
+            q = min(max(q, lo), hi)
+            if (q == lo and qd < 0.0) or (q == hi and qd > 0.0):
+                qd = 0.0
+        x[3 + j] = q
+        x[8 + j] = qd
+
+
+@njit(cache=True, nogil=True, error_model='numpy')
+def state_problem(x: Array, Pc: Array, max_rate: float, max_pitch: float,
+                  max_heave: float) -> int:
+    """0 if the base estimate is possible, else what is not: 1 a non-finite state or
+    covariance, 2 a base rate (x[5:8]) beyond ``max_rate``, 3 the pitch beyond ``max_pitch``
+    or the heave outside (0, ``max_heave``)."""
+    for v in x:
+        if not np.isfinite(v):
+            return 1
+    for v in Pc.ravel():
+        if not np.isfinite(v):
+            return 1
+    for i in range(5, 8):
+        if abs(x[i]) > max_rate:
+            return 2
+    if abs(x[2]) > max_pitch or not 0.0 < x[1] < max_heave:
+        return 3
+    return 0

@@ -89,7 +89,7 @@ class StateEstimator:
         self._scratch = BO.make_scratch()
         from tipover_monitor.monitor.gate import stroke_limits
 
-        self.strokes = stroke_limits(machine)
+        self.strokes = np.array(stroke_limits(machine), dtype=float)   # (2, 2) rad
         self.z_max = float(machine.P[K.MUS] / machine.P[K.SIG0])
         self.max_heave = float(machine.P[K.X0] + max(machine.P[K.BR], machine.P[K.BF]))
         self._g = float(machine.P[K.GRAV])
@@ -186,13 +186,14 @@ class StateEstimator:
         (a violent moment its linearisation could not follow) must not go on predicting."""
         x = self.x
         assert x is not None
-        if not (np.all(np.isfinite(x)) and np.all(np.isfinite(self.Pc))):
+        code = KF.state_problem(x, self.Pc, MAX_BASE_RATE, MAX_PITCH, self.max_heave)
+        if code == 0:
+            return None
+        if code == 1:
             return 'non-finite state'
-        if np.max(np.abs(x[5:8])) > MAX_BASE_RATE:
+        if code == 2:
             return f'base rates {np.round(x[5:8], 3).tolist()} beyond {MAX_BASE_RATE}'
-        if abs(x[2]) > MAX_PITCH or not 0.0 < x[1] < self.max_heave:
-            return f'base heave {x[1]:.3f} m, pitch {x[2]:.3f} rad impossible'
-        return None
+        return f'base heave {x[1]:.3f} m, pitch {x[2]:.3f} rad impossible'
 
     def _lose(self, why: str) -> None:
         """Drop the state: the next release initializes a new one (STALE until then)."""
@@ -259,13 +260,7 @@ class StateEstimator:
         push the model's stiff end-stop spring in, and its force would throw the modelled base
         about (seen on a stick reversal into its stop: 2 m/s of modelled skid)."""
         assert self.x is not None
-        for j in range(2):
-            lo, hi = self.strokes[j]
-            q, qd = self.js[j, 0], self.js[j, 1]
-            if q < lo or q > hi:
-                q = min(max(q, lo), hi)
-                qd = 0.0 if (q == lo and qd < 0.0) or (q == hi and qd > 0.0) else qd
-            self.x[3 + j], self.x[8 + j] = q, qd
+        KF.write_arm(self.js, self.x, self.strokes)
 
     def _use(self, s: Sample) -> None:
         assert self.x is not None
