@@ -241,3 +241,27 @@ def test_state_is_brought_forward_to_the_cycle_under_the_commands_since(cycle, f
     assert job.x0[12] == pytest.approx(1.0 - math.exp(-0.05 / tau), rel=0.02)
     out = compute(cycle.pred, job, CFG)
     assert out.time[0] == 0.0 and np.all(np.diff(out.time) > 0)
+
+
+@pytest.mark.parametrize('stamp, now, expect', [
+    (1.000, 1.060, 1.000),     # taken 60 ms late by a busy cycle: applied at its stamp
+    (1.000, 1.000, 1.000),
+    (1.030, 1.000, 1.030),     # a stamp a little ahead (within future_tolerance)
+    (5.000, 1.000, 1.000),     # another clock: the receive time
+    (0.000, 1.000, 1.000),     # unstamped (0): the receive time
+    (0.500, 1.000, 1.000),     # older than input_timeout: the receive time
+])
+def test_a_command_is_modelled_at_its_stamp(cycle, stamp, now, expect):
+    """The estimator's valve model takes the command when the plant did (its header stamp),
+    not when the predictor got round to it; implausible stamps fall back to the receive time."""
+    cycle.set_command(0.5, -0.2, int(round(stamp * 1e9)), now)
+    hist = cycle.est.commands
+    assert hist.changes[-1][0] == pytest.approx(expect)
+    assert hist.at(expect + 1e-6) == (0.5, -0.2)
+
+
+def test_command_times_never_go_back(cycle):
+    cycle.set_command(0.5, 0.0, int(1.00e9), 1.02)
+    cycle.set_command(0.2, 0.0, int(0.99e9), 1.03)       # stamped before the last one
+    times = [c[0] for c in cycle.est.commands.changes]
+    assert times == sorted(times) and times[-1] == pytest.approx(1.00)

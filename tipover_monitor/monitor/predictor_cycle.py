@@ -71,6 +71,7 @@ class PredictorCycle:
         self.machine = self.pred.machine
         self.est = StateEstimator(self.machine, cfg.payload_prior, cfg.estimator,
                                   cfg.command_timeout)
+        self._t_command = -math.inf
         self.gate = InputGate(input_limits(self.machine, cfg.plausibility),
                               cfg.input_timeout, cfg.future_tolerance)
         self.u = np.zeros(2)
@@ -113,12 +114,27 @@ class PredictorCycle:
         self.u[:] = (boom, stick)
         self.u_stamp_ns = int(stamp_ns)
         self.u_rx = now
-        self.est.add_command(now, boom, stick)
+        self.est.add_command(self._command_time(stamp_ns, now), boom, stick)
         if not changed:
             return False
         due = now - self.last_run >= self.cfg.min_period
         self.pending = not due
         return due
+
+    def _command_time(self, stamp_ns: int, now: float) -> float:
+        """When the plant applied the command, on the samples' clock: its header stamp (the
+        publisher's send time; the valves take it within milliseconds), not when this cycle
+        got to it: a predictor busy with a rollout takes commands tens of ms late, and a valve
+        model that late turned the arm's forces against the measured motion (live, the
+        pick-and-place estimate stayed lifted after the edge was down again). A stamp beyond
+        ``future_tolerance`` ahead or ``input_timeout`` behind (another clock, an unstamped
+        message) gives the receive time; never earlier than the last command's."""
+        t = stamp_ns * 1e-9
+        if not now - self.cfg.input_timeout <= t <= now + self.cfg.future_tolerance:
+            t = now
+        t = max(t, self._t_command)
+        self._t_command = t
+        return t
 
     def pending_time(self) -> float:
         """When a command that arrived too soon after the last cycle gets its own cycle
