@@ -83,3 +83,16 @@ def test_no_joint_angles_at_all_give_no_estimate_at_all() -> None:
     r = run_case(Case('slow_safe', cut='joints', cut_after=-1.0))
     assert r.series.stale.all()
     assert math.isnan(r.errors.pitch_rms_mrad)
+
+
+def test_commands_taken_late_are_modelled_at_their_stamps() -> None:
+    """A predictor busy with its rollouts takes the operator's commands 70 ms late: the
+    estimate still follows the truth after the pick-and-place lift-off (with the commands
+    modelled at their receive time it stayed on the front edge: the rear normal force 0
+    against the truth's 8 kN, every instant after 6 s)."""
+    r = run_case(Case('pick_and_place', command_delay=0.07))
+    s = r.series
+    after = (s.t > 6.0) & ~s.stale
+    assert after.sum() > 100
+    err = abs(s.fn_rear[after, 0] - s.fn_rear[after, 1])
+    assert err.mean() < 4e3 and (s.fn_rear[after, 0] > 0.0).mean() > 0.9

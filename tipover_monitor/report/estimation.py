@@ -60,6 +60,8 @@ def cases(quick: bool) -> dict[str, list[Case]]:
         degraded += [Case('pick_and_place', cut='hydraulics', cut_after=CUT_AT),
                      Case('pick_and_place', cut='imu', cut_after=CUT_AT),
                      Case('pick_and_place', cut='joints', cut_after=CUT_AT),
+                     # a predictor that takes the commands 70 ms late (busy with a rollout)
+                     Case('pick_and_place', command_delay=0.07),
                      # what the IMU is for: a plant whose springs are not the model's
                      Case('pick_and_place', plant='soft_springs'),
                      Case('pick_and_place', plant='soft_springs', streams=('joints', 'hydraulics'))]

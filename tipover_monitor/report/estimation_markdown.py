@@ -51,6 +51,9 @@ def _degraded_row(r: CaseResult) -> str:
     what = f'streams {" + ".join(c.streams)}' if c.streams else 'joints + imu + hydraulics'
     if c.plant != 'nominal':
         what += f' (plant {c.plant})'
+    if c.command_delay:
+        what += (f'; the predictor takes each command {1e3 * c.command_delay:.0f} ms late '
+                 '(modelled at its stamp)')
     if c.cut:
         what += f'; `{c.cut}` stops at {c.cut_after:g} s'
     n = len(r.series.t)

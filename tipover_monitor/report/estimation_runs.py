@@ -44,12 +44,15 @@ class Case:
     cut: str = ''                     # a stream that stops ...
     cut_after: float = math.inf       # ... from this time (s) on
     monitor: tuple[tuple[str, object], ...] = ()   # predictor settings (ROS names) changed
+    command_delay: float = 0.0        # s: the predictor takes each command this late (busy)
 
     @property
     def label(self) -> str:
         extra = f' / streams {"+".join(self.streams)}' if self.streams else ''
         if self.cut:
             extra += f' / {self.cut} stops at {self.cut_after:g} s'
+        if self.command_delay:
+            extra += f' / commands taken {1e3 * self.command_delay:.0f} ms late'
         if self.monitor:
             extra += ' / monitor ' + ', '.join(f'{k}={v}' for k, v in self.monitor)
         return f'{self.scenario} / {self.profile} / {self.plant}{extra}'
@@ -171,13 +174,17 @@ def run_case(case: Case, predictor_settings: object | None = None) -> CaseResult
     every_cmd = int(round(COMMAND_PERIOD / TICK))
     every_eval = int(round(EVAL_PERIOD / TICK))
     t_first_lift = math.nan
+    sent: list[tuple[float, float, float]] = []       # commands on their way to the predictor
     for k in range(n_ticks + 1):
         t = k * TICK
         if k % every_cmd == 0:
             u = scen.profile.at(t) if t <= scen.duration else (0.0, 0.0)
             b, s_ = float(u[0]), float(u[1])
             sim.command(b, s_, t)
-            cyc.set_command(b, s_, int(round(t * 1e9)), t)
+            sent.append((t, b, s_))
+        while sent and sent[0][0] + case.command_delay <= t + 1e-9:
+            t_sent, b, s_ = sent.pop(0)
+            cyc.set_command(b, s_, int(round(t_sent * 1e9)), t)
         sim.advance(t, t)
         for d in sim.due(t):
             if d.stream == TRUTH:
