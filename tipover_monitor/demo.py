@@ -30,7 +30,7 @@ import sys
 import time
 
 from tipover_monitor import ros_env
-from tipover_monitor.demo_runs import display_url, plan_runs, refused, summary_row
+from tipover_monitor.demo_runs import display_url, plan_runs, summary_row
 from tipover_monitor.monitor.codes import NOT_KNOWN, TIPPING
 from tipover_monitor.monitor.codes import WARNING as LEVEL_WARNING
 
@@ -105,8 +105,11 @@ def main(argv: list[str] | None = None) -> int:  # noqa: C901
     ex.add_node(node)
     rec: list[tuple[str, int, object]] = []   # (topic, ns, msg), all runs
     results = []
-    profile_note = ''
-    sensor_profile = args.sensor_profile
+    from tipover_monitor.plant.config import SimulatorConfig
+
+    sensor_profile = args.sensor_profile or SimulatorConfig().sensor_profile
+    print(f'sensor profile: {sensor_profile}'
+          f'{"" if args.sensor_profile else " (the simulator default)"}', flush=True)
     cur: dict[str, list] = {}
 
     def cb(topic):
@@ -137,19 +140,9 @@ def main(argv: list[str] | None = None) -> int:  # noqa: C901
             run_label = re.sub(r'[^A-Za-z0-9_]', '_', stem) + ('_limited' if limiter else '')
             cur.clear()
             t_run = time.time()  # messages stamped before this belong to the previous run
-            sim_params = [f'scenario:={scen_name}']
-            if sensor_profile:
-                sim_params.append(f'sensor_profile:={sensor_profile}')
-            sim_log = _log(logs, run_label, 'simulator')
-            sim = _start(_node('simulator', *sim_params), sim_log)
-            if sensor_profile and refused(sim, sim_log, 'sensor_profile'):
-                profile_note = (f'{sensor_profile} (the simulator does not have the '
-                                'sensor_profile parameter yet: ran with its default sensors)')
-                print(f'demo: sensor profile {profile_note}', flush=True)
-                sensor_profile = None
-                sim = _start(_node('simulator', f'scenario:={scen_name}'), sim_log)
-            elif sensor_profile:
-                profile_note = sensor_profile
+            sim = _start(_node('simulator', f'scenario:={scen_name}',
+                               f'sensor_profile:={sensor_profile}'),
+                         _log(logs, run_label, 'simulator'))
             procs = [sim,
                      _start(_node('predictor'), _log(logs, run_label, 'predictor')),
                      _start(_node('warning'), _log(logs, run_label, 'warning'))]
@@ -206,12 +199,10 @@ def main(argv: list[str] | None = None) -> int:  # noqa: C901
         rclpy.try_shutdown()
 
     _table(results)
-    if args.sensor_profile:
-        print(f'sensor profile: {profile_note or args.sensor_profile}')
+    print(f'sensor profile: {sensor_profile}')
     summary = out / 'summary.json'
     summary.write_text(json.dumps({'runs': [summary_row(r) for r in results],
-                                   'sensor_profile': args.sensor_profile,
-                                   'sensor_profile_note': profile_note}, indent=1) + '\n')
+                                   'sensor_profile': sensor_profile}, indent=1) + '\n')
     bag = _write_bag(out / 'bag', rec, types, serialize_message)
     png = _plot(out / 'report.png', results)
     print(f'\nsummary: {summary}\nbag: {bag}\nreport: {png}\noutput folder: {out}  '

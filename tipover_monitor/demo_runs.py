@@ -1,7 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 """The demo's run plan and its outputs beside the DDS session: which (scenario, limiter) runs,
-the ``summary.json`` row of a run, and the two things read from a node's log (the display's
-URL; a parameter the simulator refused)."""
+the ``summary.json`` row of a run, and the display's URL read from its node's log."""
 
 from __future__ import annotations
 
@@ -46,25 +45,6 @@ def display_url(log: Path, proc: subprocess.Popen[bytes], timeout: float = 20.0)
             return m.group(1)
         time.sleep(0.1)
     return ''
-
-
-def refused(proc: subprocess.Popen[bytes], log: Path, param: str,
-             timeout: float = 15.0) -> bool:
-    """The node refused ``param`` at start-up (undeclared: it names it and exits); False once
-    it has run for 3 s past its start-up line without doing so."""
-    end = time.monotonic() + timeout
-    started = math.inf
-    while time.monotonic() < min(end, started + 3.0):
-        text = log.read_text(errors='replace') if log.exists() else ''
-        if 'unknown parameter' in text and param in text:
-            proc.wait(timeout=10)
-            return True
-        if proc.poll() is not None:
-            return param in text
-        if started == math.inf and 'payload' in text and 'Hz' in text:
-            started = time.monotonic()
-        time.sleep(0.1)
-    return False
 
 
 def summary_row(r: dict) -> dict:
