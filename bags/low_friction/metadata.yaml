@@ -3,69 +3,23 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data: null
   duration:
-    nanoseconds: 20999351420
+    nanoseconds: 22485803529
   files:
   - duration:
-      nanoseconds: 20999351420
-    message_count: 11640
+      nanoseconds: 22485803529
+    message_count: 14580
     path: low_friction.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797163766780487930
-  message_count: 11640
+      nanoseconds_since_epoch: 1797399430786748531
+  message_count: 14580
   relative_file_paths:
   - low_friction.mcap
-  ros_distro: rosbags
+  ros_distro: jazzy
   starting_time:
-    nanoseconds_since_epoch: 1797163766780487930
+    nanoseconds_since_epoch: 1797399430786748531
   storage_identifier: mcap
   topics_with_message_count:
-  - message_count: 2101
-    topic_metadata:
-      name: /joint_states
-      offered_qos_profiles:
-      - avoid_ros_namespace_conventions: false
-        deadline:
-          nsec: 4294967295
-          sec: 2147483647
-        depth: 0
-        durability: volatile
-        history: unknown
-        lifespan:
-          nsec: 4294967295
-          sec: 2147483647
-        liveliness: automatic
-        liveliness_lease_duration:
-          nsec: 4294967295
-          sec: 2147483647
-        reliability: best_effort
-      serialization_format: cdr
-      type: sensor_msgs/msg/JointState
-      type_description_hash: 
-        RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-  - message_count: 2092
-    topic_metadata:
-      name: /base_odom
-      offered_qos_profiles:
-      - avoid_ros_namespace_conventions: false
-        deadline:
-          nsec: 4294967295
-          sec: 2147483647
-        depth: 0
-        durability: volatile
-        history: unknown
-        lifespan:
-          nsec: 4294967295
-          sec: 2147483647
-        liveliness: automatic
-        liveliness_lease_duration:
-          nsec: 4294967295
-          sec: 2147483647
-        reliability: best_effort
-      serialization_format: cdr
-      type: nav_msgs/msg/Odometry
-      type_description_hash: 
-        RIHS01_3cc97dc7fb7502f8714462c526d369e35b603cfc34d946e3f2eda2766dfec6e0
-  - message_count: 59
+  - message_count: 64
     topic_metadata:
       name: /diagnostics
       offered_qos_profiles:
@@ -88,7 +42,53 @@ rosbag2_bagfile_information:
       type: diagnostic_msgs/msg/DiagnosticArray
       type_description_hash: 
         RIHS01_5a8a36efb05fb25070fa0fb3810290c0e6cd4862b54a8fb975a1ee8dc55a333e
-  - message_count: 2090
+  - message_count: 989
+    topic_metadata:
+      name: /tipover/command_limits
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: transient_local
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: reliable
+      serialization_format: cdr
+      type: tipover_msgs/msg/CommandLimits
+      type_description_hash: 
+        RIHS01_2b7e8f6bc5167a3b6aeeecb64d99d437f75770a8fc37be9147dc40640acf1bd4
+  - message_count: 988
+    topic_metadata:
+      name: /tipover/risk
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: transient_local
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: reliable
+      serialization_format: cdr
+      type: tipover_msgs/msg/TipOverRisk
+      type_description_hash: 
+        RIHS01_96324d93d8b684b956e01870a2b7e8cb14138318b12818a8da42409e07f12fc5
+  - message_count: 2180
     topic_metadata:
       name: /hydraulic_state
       offered_qos_profiles:
@@ -111,7 +111,53 @@ rosbag2_bagfile_information:
       type: tipover_msgs/msg/HydraulicState
       type_description_hash: 
         RIHS01_52e9aaf556632f0caad42f37cd1e9c1f881db9e05bc92637cc46512891731a0f
-  - message_count: 2089
+  - message_count: 4344
+    topic_metadata:
+      name: /imu
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: sensor_msgs/msg/Imu
+      type_description_hash: 
+        RIHS01_7d9a00ff131080897a5ec7e26e315954b8eae3353c3f995c55faf71574000b5b
+  - message_count: 2169
+    topic_metadata:
+      name: /joint_states
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: sensor_msgs/msg/JointState
+      type_description_hash: 
+        RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
+  - message_count: 2170
     topic_metadata:
       name: /sim/ground_truth
       offered_qos_profiles:
@@ -131,33 +177,10 @@ rosbag2_bagfile_information:
           sec: 2147483647
         reliability: best_effort
       serialization_format: cdr
-      type: std_msgs/msg/Float64MultiArray
+      type: tipover_msgs/msg/GroundTruth
       type_description_hash: 
-        RIHS01_1025ddc6b9552d191f89ef1a8d2f60f3d373e28b283d8891ddcc974e8c55397f
-  - message_count: 964
-    topic_metadata:
-      name: /tipover/command_limits
-      offered_qos_profiles:
-      - avoid_ros_namespace_conventions: false
-        deadline:
-          nsec: 4294967295
-          sec: 2147483647
-        depth: 0
-        durability: transient_local
-        history: unknown
-        lifespan:
-          nsec: 4294967295
-          sec: 2147483647
-        liveliness: automatic
-        liveliness_lease_duration:
-          nsec: 4294967295
-          sec: 2147483647
-        reliability: reliable
-      serialization_format: cdr
-      type: tipover_msgs/msg/CommandLimits
-      type_description_hash: 
-        RIHS01_17c60adbaa7ef41adb3f67ed8e9376eb1e8167c6035358a4c3d117d7eaf5e1a0
-  - message_count: 588
+        RIHS01_e1438656bfac219318d8365cf6c96fc424277097c4cd0d2047015e382a93c38f
+  - message_count: 539
     topic_metadata:
       name: /tipover/prediction
       offered_qos_profiles:
@@ -179,17 +202,17 @@ rosbag2_bagfile_information:
       serialization_format: cdr
       type: tipover_msgs/msg/StabilityPrediction
       type_description_hash: 
-        RIHS01_516d3d1ea1c0be11f418f673545ab0db0734ebf560ed1a440d709a1b74b52dd6
-  - message_count: 963
+        RIHS01_b847e080b2cd9090e4855a4587475415e2c26d500434cf3e8f18bbde25725398
+  - message_count: 539
     topic_metadata:
-      name: /tipover/risk
+      name: /tipover/state_estimate
       offered_qos_profiles:
       - avoid_ros_namespace_conventions: false
         deadline:
           nsec: 4294967295
           sec: 2147483647
         depth: 0
-        durability: transient_local
+        durability: volatile
         history: unknown
         lifespan:
           nsec: 4294967295
@@ -200,10 +223,10 @@ rosbag2_bagfile_information:
           sec: 2147483647
         reliability: reliable
       serialization_format: cdr
-      type: tipover_msgs/msg/TipOverRisk
+      type: tipover_msgs/msg/StateEstimate
       type_description_hash: 
-        RIHS01_d788af1ba0d77b420c6edfee17f736ceb424f5a6a97011364d8a84c290d9fe8d
-  - message_count: 694
+        RIHS01_0fd8d9a7c6dd6f90c7ede4bb3a865a33234c35680a4fde4df2f5da290a449da1
+  - message_count: 598
     topic_metadata:
       name: /valve_cmd
       offered_qos_profiles:

@@ -3,79 +3,26 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data: null
   duration:
-    nanoseconds: 18398948956
+    nanoseconds: 24557643077
   files:
   - duration:
-      nanoseconds: 18398948956
-    message_count: 10502
+      nanoseconds: 24557643077
+    message_count: 15786
     path: pick_and_place.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797163720413483955
-  message_count: 10502
+      nanoseconds_since_epoch: 1797399379106391662
+  message_count: 15786
   relative_file_paths:
   - pick_and_place.mcap
-  ros_distro: rosbags
+  ros_distro: jazzy
   starting_time:
-    nanoseconds_since_epoch: 1797163720413483955
+    nanoseconds_since_epoch: 1797399379106391662
   storage_identifier: mcap
   topics_with_message_count:
-  - message_count: 1843
-    topic_metadata:
-      name: /base_odom
-      offered_qos_profiles:
-      - avoid_ros_namespace_conventions: false
-        deadline:
-          nsec: 4294967295
-          sec: 2147483647
-        depth: 0
-        durability: volatile
-        history: unknown
-        lifespan:
-          nsec: 4294967295
-          sec: 2147483647
-        liveliness: automatic
-        liveliness_lease_duration:
-          nsec: 4294967295
-          sec: 2147483647
-        reliability: best_effort
-      serialization_format: cdr
-      type: nav_msgs/msg/Odometry
-      type_description_hash: 
-        RIHS01_3cc97dc7fb7502f8714462c526d369e35b603cfc34d946e3f2eda2766dfec6e0
-  - message_count: 56
+  - message_count: 70
     topic_metadata:
       name: /diagnostics
       offered_qos_profiles:
-      - avoid_ros_namespace_conventions: false
-        deadline:
-          nsec: 4294967295
-          sec: 2147483647
-        depth: 0
-        durability: volatile
-        history: unknown
-        lifespan:
-          nsec: 4294967295
-          sec: 2147483647
-        liveliness: automatic
-        liveliness_lease_duration:
-          nsec: 4294967295
-          sec: 2147483647
-        reliability: reliable
-      - avoid_ros_namespace_conventions: false
-        deadline:
-          nsec: 4294967295
-          sec: 2147483647
-        depth: 0
-        durability: volatile
-        history: unknown
-        lifespan:
-          nsec: 4294967295
-          sec: 2147483647
-        liveliness: automatic
-        liveliness_lease_duration:
-          nsec: 4294967295
-          sec: 2147483647
-        reliability: reliable
       - avoid_ros_namespace_conventions: false
         deadline:
           nsec: 4294967295
@@ -95,7 +42,99 @@ rosbag2_bagfile_information:
       type: diagnostic_msgs/msg/DiagnosticArray
       type_description_hash: 
         RIHS01_5a8a36efb05fb25070fa0fb3810290c0e6cd4862b54a8fb975a1ee8dc55a333e
-  - message_count: 1840
+  - message_count: 1118
+    topic_metadata:
+      name: /tipover/command_limits
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: transient_local
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: reliable
+      serialization_format: cdr
+      type: tipover_msgs/msg/CommandLimits
+      type_description_hash: 
+        RIHS01_2b7e8f6bc5167a3b6aeeecb64d99d437f75770a8fc37be9147dc40640acf1bd4
+  - message_count: 1117
+    topic_metadata:
+      name: /tipover/risk
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: transient_local
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: reliable
+      serialization_format: cdr
+      type: tipover_msgs/msg/TipOverRisk
+      type_description_hash: 
+        RIHS01_96324d93d8b684b956e01870a2b7e8cb14138318b12818a8da42409e07f12fc5
+  - message_count: 623
+    topic_metadata:
+      name: /tipover/prediction
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: reliable
+      serialization_format: cdr
+      type: tipover_msgs/msg/StabilityPrediction
+      type_description_hash: 
+        RIHS01_b847e080b2cd9090e4855a4587475415e2c26d500434cf3e8f18bbde25725398
+  - message_count: 623
+    topic_metadata:
+      name: /tipover/state_estimate
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: reliable
+      serialization_format: cdr
+      type: tipover_msgs/msg/StateEstimate
+      type_description_hash: 
+        RIHS01_0fd8d9a7c6dd6f90c7ede4bb3a865a33234c35680a4fde4df2f5da290a449da1
+  - message_count: 2309
     topic_metadata:
       name: /hydraulic_state
       offered_qos_profiles:
@@ -118,7 +157,30 @@ rosbag2_bagfile_information:
       type: tipover_msgs/msg/HydraulicState
       type_description_hash: 
         RIHS01_52e9aaf556632f0caad42f37cd1e9c1f881db9e05bc92637cc46512891731a0f
-  - message_count: 1835
+  - message_count: 4616
+    topic_metadata:
+      name: /imu
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 4294967295
+          sec: 2147483647
+        depth: 0
+        durability: volatile
+        history: unknown
+        lifespan:
+          nsec: 4294967295
+          sec: 2147483647
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 4294967295
+          sec: 2147483647
+        reliability: best_effort
+      serialization_format: cdr
+      type: sensor_msgs/msg/Imu
+      type_description_hash: 
+        RIHS01_7d9a00ff131080897a5ec7e26e315954b8eae3353c3f995c55faf71574000b5b
+  - message_count: 2305
     topic_metadata:
       name: /joint_states
       offered_qos_profiles:
@@ -141,7 +203,7 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/JointState
       type_description_hash: 
         RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-  - message_count: 1835
+  - message_count: 2305
     topic_metadata:
       name: /sim/ground_truth
       offered_qos_profiles:
@@ -161,79 +223,10 @@ rosbag2_bagfile_information:
           sec: 2147483647
         reliability: best_effort
       serialization_format: cdr
-      type: std_msgs/msg/Float64MultiArray
+      type: tipover_msgs/msg/GroundTruth
       type_description_hash: 
-        RIHS01_1025ddc6b9552d191f89ef1a8d2f60f3d373e28b283d8891ddcc974e8c55397f
-  - message_count: 926
-    topic_metadata:
-      name: /tipover/command_limits
-      offered_qos_profiles:
-      - avoid_ros_namespace_conventions: false
-        deadline:
-          nsec: 4294967295
-          sec: 2147483647
-        depth: 0
-        durability: transient_local
-        history: unknown
-        lifespan:
-          nsec: 4294967295
-          sec: 2147483647
-        liveliness: automatic
-        liveliness_lease_duration:
-          nsec: 4294967295
-          sec: 2147483647
-        reliability: reliable
-      serialization_format: cdr
-      type: tipover_msgs/msg/CommandLimits
-      type_description_hash: 
-        RIHS01_17c60adbaa7ef41adb3f67ed8e9376eb1e8167c6035358a4c3d117d7eaf5e1a0
-  - message_count: 558
-    topic_metadata:
-      name: /tipover/prediction
-      offered_qos_profiles:
-      - avoid_ros_namespace_conventions: false
-        deadline:
-          nsec: 4294967295
-          sec: 2147483647
-        depth: 0
-        durability: volatile
-        history: unknown
-        lifespan:
-          nsec: 4294967295
-          sec: 2147483647
-        liveliness: automatic
-        liveliness_lease_duration:
-          nsec: 4294967295
-          sec: 2147483647
-        reliability: reliable
-      serialization_format: cdr
-      type: tipover_msgs/msg/StabilityPrediction
-      type_description_hash: 
-        RIHS01_516d3d1ea1c0be11f418f673545ab0db0734ebf560ed1a440d709a1b74b52dd6
-  - message_count: 926
-    topic_metadata:
-      name: /tipover/risk
-      offered_qos_profiles:
-      - avoid_ros_namespace_conventions: false
-        deadline:
-          nsec: 4294967295
-          sec: 2147483647
-        depth: 0
-        durability: transient_local
-        history: unknown
-        lifespan:
-          nsec: 4294967295
-          sec: 2147483647
-        liveliness: automatic
-        liveliness_lease_duration:
-          nsec: 4294967295
-          sec: 2147483647
-        reliability: reliable
-      serialization_format: cdr
-      type: tipover_msgs/msg/TipOverRisk
-      type_description_hash: 
-        RIHS01_d788af1ba0d77b420c6edfee17f736ceb424f5a6a97011364d8a84c290d9fe8d
-  - message_count: 683
+        RIHS01_e1438656bfac219318d8365cf6c96fc424277097c4cd0d2047015e382a93c38f
+  - message_count: 700
     topic_metadata:
       name: /valve_cmd
       offered_qos_profiles:

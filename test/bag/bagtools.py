@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: Apache-2.0
-"""Helpers of the bag tests: derive small (optionally damaged) bags from the sample bags, in
-the layout they were recorded in (tipover_monitor 0.1.0) or in this release's (imu,
-tipover_msgs/GroundTruth, tipover/state_estimate, base_odom optional); read bags back with the
-independent ``mcap`` reader."""
+"""Helpers of the bag tests: derive small (optionally damaged) bags from the sample bags (this
+release's layout: imu, tipover_msgs/GroundTruth, tipover/state_estimate) or from the 0.1.0 bag
+kept for the old layout (base_odom, Float64MultiArray ground truth), or convert that one to this
+release's layout (base_odom optional); read bags back with the independent ``mcap`` reader."""
 
 from __future__ import annotations
 
@@ -13,7 +13,10 @@ from typing import Any
 from tipover_monitor.bag import bagio
 
 REPO = Path(__file__).resolve().parents[2]
-BAGS = REPO / 'bags'
+BAGS = REPO / 'bags'          # the sample bags: this release, realistic sensors (no odometry)
+# a sample bag of tipover_monitor 0.1.0 (base_odom, Float64MultiArray ground truth, older
+# tipover_msgs definitions, rosbags' writer without chunk CRCs): the old layout's tests
+OLD_AGGRESSIVE = REPO / 'test' / 'bag' / 'data' / 'aggressive_0.1.0'
 
 
 def derive_bag(src: Path, dst: Path, seconds: float | None = None, *,

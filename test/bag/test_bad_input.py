@@ -76,9 +76,9 @@ def test_required_topic_missing(tmp_path, capsys):
 
 def test_required_topic_wrong_type(tmp_path, capsys):
     bag = derive_bag(SRC, tmp_path / 'b', 2.0,
-                     retype={'/base_odom': ('geometry_msgs/msg/PoseStamped', None)})
+                     retype={'/imu': ('geometry_msgs/msg/PoseStamped', None)})
     rc, err = run_analyze(bag, tmp_path, capsys)
-    assert rc == EXIT_TOPIC and '/base_odom is geometry_msgs/msg/PoseStamped' in err
+    assert rc == EXIT_TOPIC and '/imu is geometry_msgs/msg/PoseStamped' in err
 
 
 def test_unknown_message_type(tmp_path, capsys):
@@ -109,15 +109,15 @@ def test_measurement_of_an_older_definition_is_refused_with_why(tmp_path, capsys
 
 def test_nan_fields(tmp_path, capsys):
     def mutate(topic, i, m):
-        if topic == '/base_odom' and i == 50:
-            m.twist.twist.linear.x = math.nan
+        if topic == '/imu' and i == 50:
+            m.angular_velocity.y = math.nan
             return m
         return None
 
     bag = derive_bag(SRC, tmp_path / 'b', 2.0, mutate=mutate)
     rc, err = run_analyze(bag, tmp_path, capsys)
-    assert rc == EXIT_DATA and 'topic /base_odom: message 50' in err
-    assert 'twist.linear.x = nan is not finite' in err
+    assert rc == EXIT_DATA and 'topic /imu: message 50' in err
+    assert 'angular_velocity.y = nan is not finite' in err
     # --skip-invalid drops it, as the live predictor does
     out = tmp_path / 'ok'
     assert analyze.main([str(bag), '-o', str(out), '-q', '-j', '1', '--skip-invalid',

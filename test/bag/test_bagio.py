@@ -140,8 +140,8 @@ def test_sample_bags_decode_identically(name):
     with bagio.BagReader(path) as r:
         rb = [(t.name, _values(r.decode(t, raw))) for t, _, raw in r.messages()]
         assert {t.lstrip('/') for t in r.topics} >= {
-            'joint_states', 'base_odom', 'hydraulic_state', 'valve_cmd', 'tipover/risk',
-            'tipover/prediction', 'sim/ground_truth'}
+            'joint_states', 'imu', 'hydraulic_state', 'valve_cmd', 'tipover/risk',
+            'tipover/prediction', 'tipover/state_estimate', 'sim/ground_truth'}
     mc = [(channel.topic, _values(msg)) for _, channel, msg in mcap_messages(path)]
     assert len(rb) == len(mc)
     rb.sort(key=lambda x: x[0])

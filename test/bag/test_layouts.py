@@ -5,7 +5,7 @@ tipover_msgs/GroundTruth, state estimate; base_odom optional)."""
 
 from __future__ import annotations
 
-from bagtools import BAGS, derive_bag, mcap_messages, new_layout
+from bagtools import OLD_AGGRESSIVE, derive_bag, mcap_messages, new_layout
 import numpy as np
 import pytest
 
@@ -16,7 +16,7 @@ from tipover_monitor.bag.analysis.summary import NO_TRUTH, lift_series
 from tipover_monitor.monitor import codes as RK
 from tipover_monitor.monitor.codes import STATUS_OK
 
-SRC = BAGS / 'aggressive'
+SRC = OLD_AGGRESSIVE
 SECONDS = 11.0          # the rear edge lifts at ~8.6 s
 
 
@@ -40,6 +40,13 @@ def no_odom(tmp_path_factory):
     d = tmp_path_factory.mktemp('new')
     bag = new_layout(SRC, d / 'new', SECONDS)
     return bag, run(bag, d / 'an'), d / 'an'
+
+
+def start_of(bag) -> float:
+    """The bag's start (s): the summaries' times count from it, and a derived bag that leaves
+    out the first topic recorded starts later."""
+    with bagio.BagReader(bag) as r:
+        return r.start_ns * 1e-9
 
 
 def inputs_of(bag):
@@ -80,12 +87,13 @@ def test_new_layout_without_odometry(old, no_odom):
     """No base_odom: every measurement topic present is fed; the lift-off times come from the
     ground truth and match the odometry's on the same run; the predictor's state (or its
     absence: STALE, never SAFE) is the estimator's to decide."""
-    _, s_old = old
+    bag_old, s_old = old
     bag, s, out = no_odom
     assert s.measured == ['/hydraulic_state', '/imu', '/joint_states']
     assert s.lift_source == 'sim/ground_truth' and s_old.lift_source == 'base_odom'
     assert s.lift_off_edge == s_old.lift_off_edge == 'rear'
-    assert abs(s.first_lift_off - s_old.first_lift_off) < 0.02
+    assert abs((s.first_lift_off + start_of(bag))
+               - (s_old.first_lift_off + start_of(bag_old))) < 0.02
     assert abs(s.max_lift - s_old.max_lift) < 5e-3
     assert s.n_predictions > 20 * SECONDS
     if s.n_rollouts == 0:            # a predictor configured for odometry: no state, STALE
@@ -106,7 +114,9 @@ def test_new_layout_with_odometry_analyses_like_the_old(old, tmp_path):
     bag = new_layout(SRC, tmp_path / 'n', SECONDS, odom=True)
     s = run(bag, tmp_path / 'an', '--no-report')
     assert '/base_odom' in s.measured and '/imu' in s.measured
-    assert s.lift_source == 'base_odom' and s.first_lift_off == s_old.first_lift_off
+    assert s.lift_source == 'base_odom'
+    assert s.first_lift_off + start_of(bag) == pytest.approx(
+        s_old.first_lift_off + start_of(bag_old), abs=1e-6)
     if 'imu/unusable' in s.refused:      # an estimator without imu: exactly the old analysis
         assert (s.n_predictions, s.n_rollouts, s.max_level, s.first_warning) == \
             (s_old.n_predictions, s_old.n_rollouts, s_old.max_level, s_old.first_warning)
@@ -121,15 +131,16 @@ def test_no_truth_recorded(tmp_path):
 
 
 def test_older_definitions_are_not_copied(old, tmp_path):
-    """The sample bag's live prediction and risk were recorded with an older tipover_msgs
-    definition: analysed, compared (risk), but not copied; the output holds today's types."""
+    """The 0.1.0 bag's live limits, prediction and risk were recorded with older tipover_msgs
+    definitions: analysed, compared (risk), but not copied; the output holds today's types."""
     bag, s = old
-    assert s.not_copied == ['/tipover/prediction', '/tipover/risk']
-    assert 'not copied     /tipover/prediction, /tipover/risk: recorded with an older' in s.text()
+    older = ['/tipover/command_limits', '/tipover/prediction', '/tipover/risk']
+    assert s.not_copied == older
+    assert f'not copied     {", ".join(older)}: recorded with an older' in s.text()
     out = bag.with_name('an')
     with bagio.BagReader(out) as r:
-        assert '/live/tipover/risk' not in r.topics and '/live/tipover/command_limits' in r.topics
-        for name in ('/tipover/risk', '/tipover/prediction'):
+        assert not {'/live' + name for name in older} & set(r.topics)
+        for name in older:
             assert r.other_definition(r.topics[name]) is None
     assert s.live_vs_offline, 'the live risk of the older definition is still compared'
 

@@ -8,7 +8,7 @@ import signal
 import sys
 import time
 
-from bagtools import BAGS, chunk_offsets, derive_bag, flip_byte, mcap_file
+from bagtools import BAGS, OLD_AGGRESSIVE, chunk_offsets, derive_bag, flip_byte, mcap_file
 import pytest
 from rosgraph_msgs.msg import Clock
 from rosprobe import Probe
@@ -126,7 +126,7 @@ def test_replay_count_mismatch_is_exit_5(tmp_path, capsys):
 
 
 def test_replay_refuses_a_named_topic_of_an_older_definition(capsys):
-    rc = replay.main([str(BAGS / 'aggressive'), '--topics', 'tipover/prediction', '--delay', '0'])
+    rc = replay.main([str(OLD_AGGRESSIVE), '--topics', 'tipover/prediction', '--delay', '0'])
     err = capsys.readouterr().err
     assert rc == EXIT_TOPIC
     assert 'topic /tipover/prediction was recorded with another ' \
@@ -147,7 +147,7 @@ def test_replay_skips_older_definitions_and_takes_ros_args(launch_process, tmp_p
     the rest is published; --ros-args reach rclpy (the node is renamed)."""
     from tipover_msgs.msg import TipOverRisk
 
-    bag = derive_bag(BAGS / 'aggressive', tmp_path / 'b', 4.0)
+    bag = derive_bag(OLD_AGGRESSIVE, tmp_path / 'b', 4.0)
     p = Probe('older_probe')
     try:
         p.record('joint_states', JointState)

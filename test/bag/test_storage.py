@@ -9,7 +9,15 @@ from pathlib import Path
 import shutil
 import struct
 
-from bagtools import BAGS, chunk_offsets, derive_bag, flip_byte, mcap_file, mcap_messages
+from bagtools import (
+    BAGS,
+    OLD_AGGRESSIVE,
+    chunk_offsets,
+    derive_bag,
+    flip_byte,
+    mcap_file,
+    mcap_messages,
+)
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from mcap.reader import make_reader
@@ -211,11 +219,16 @@ def test_count_mismatch_is_data_error(ours, tmp_path):
         r.verify()
 
 
-def test_sample_bags_without_crcs_are_still_checked():
-    """The sample bags (rosbags' writer: CRC 0) pass, and the check says what it could not do."""
-    with bagio.BagReader(BAGS / 'pick_and_place') as r:
+def test_bags_without_crcs_are_still_checked():
+    """A 0.1.0 bag (rosbags' writer: CRC 0) passes, and the check says what it could not do;
+    the sample bags of this release (our writer) carry their CRCs, and all are checked."""
+    with bagio.BagReader(OLD_AGGRESSIVE) as r:
         note = r.verify()
     assert 'without a CRC' in note and 'rosbags' in note
+    for name in ('pick_and_place', 'aggressive', 'low_friction'):
+        with bagio.BagReader(BAGS / name) as r:
+            note = r.verify()
+        assert 'without a CRC' not in note and 'CRC(s) checked' in note, note
 
 
 def test_chunk_header_layout_matches_the_spec(ours):

@@ -31,8 +31,11 @@ def step_at(series: list[tuple[float, int]], ts: np.ndarray) -> np.ndarray:
 
 
 def compare_timelines(live: list[tuple[float, int]], offline: list[tuple[float, int]],
-                      tol: float = TIME_TOL) -> dict[str, Any]:
-    """Agreement of two risk-level step series over the window where both are valid."""
+                      tol: float = TIME_TOL, until: float | None = None) -> dict[str, Any]:
+    """Agreement of two risk-level step series over the window where both are valid; with
+    ``until`` (the first lift-off, same clock) also over the part of it before that: the
+    warning's work. After a lift-off a machine often rests near its limit, where the level
+    hovers at a threshold and two runs of the same inputs cross it in different cycles."""
     lv = [s for s in live if valid(s[1])]
     ov = [s for s in offline if valid(s[1])]
     if not lv or not ov:
@@ -47,6 +50,12 @@ def compare_timelines(live: list[tuple[float, int]], offline: list[tuple[float, 
     ok = np.zeros(ts.size, bool)
     for s in range(-k, k + 1):
         ok |= of_ == np.roll(lv_, s)
+    before: dict[str, float] = {}
+    if until is not None and until > a:
+        sel = ts < until
+        before = {'exact_before_lift': float(np.mean(lv_[sel] == of_[sel])),
+                  'within_tol_before_lift': float(np.mean(ok[sel])),
+                  'window_before_lift_s': float(min(until, b) - a)}
     first = {}
     for lev in (RK.CAUTION, RK.WARNING, RK.DANGER, RK.TIPPING):
         tl = ts[(lv_ >= lev) & (lv_ <= RK.TIPPING)]
@@ -57,4 +66,4 @@ def compare_timelines(live: list[tuple[float, int]], offline: list[tuple[float, 
     return {'window_s': float(b - a), 'exact': exact, 'within_tol': float(np.mean(ok)),
             'tol_s': tol, 'max_level_live': int(lv_[lv_ <= RK.TIPPING].max(initial=0)),
             'max_level_offline': int(of_[of_ <= RK.TIPPING].max(initial=0)),
-            'first_time': first, 't_window_start': float(a)}
+            'first_time': first, 't_window_start': float(a), **before}

@@ -83,6 +83,11 @@ class Summary:
                          f'{c["window_s"]:.1f} s equal, {100 * c["within_tol"]:.1f} % within '
                          f'+/-{c["tol_s"]:.2f} s; first time at level (live/offline from window '
                          f'start): {firsts}')
+            if 'exact_before_lift' in c:
+                lines.append(f'  before the first lift-off ({c["window_before_lift_s"]:.1f} s): '
+                             f'{100 * c["exact_before_lift"]:.1f} % equal, '
+                             f'{100 * c["within_tol_before_lift"]:.1f} % within '
+                             f'+/-{c["tol_s"]:.2f} s')
         if self.refused:
             lines.append('refused        by the predictor\'s input gate: ' + ', '.join(
                 f'{k} {n}' for k, n in sorted(self.refused.items())))
@@ -157,7 +162,9 @@ def summarize(inp: Inputs, preds: list[PredictionOutcome], risks: list[RiskOutco
         s.live_first_warning = first_warning(inp.live_risk)
         if s.first_lift_off is not None and s.live_first_warning is not None:
             s.live_warning_lead = s.first_lift_off - s.live_first_warning
-        s.live_vs_offline = compare_timelines(inp.live_risk, [(r.stamp, r.level) for r in risks])
+        s.live_vs_offline = compare_timelines(
+            inp.live_risk, [(r.stamp, r.level) for r in risks],
+            until=None if s.first_lift_off is None else s.first_lift_off + inp.t0)
     return s
 
 
