@@ -60,6 +60,9 @@ def test_quick_report_writes_its_own_numbers(tmp_path: Path) -> None:
         rms = float(r.split(' | ')[1].split(' / ')[0])
         assert 0.0 < rms < 1.0, r
     assert 'streams joints + hydraulics | DEGRADED 100 %' in md
+    # the live stage: the sample bag's published estimates against its recorded truth
+    live = [ln for ln in md.splitlines() if ln.startswith('| pick_and_place | ')]
+    assert len(live) == 1 and float(live[0].split(' | ')[3]) < 2.0, live   # pitch rms, mrad
     assert '--quick' in md            # says it is not the committed full run
 
 

@@ -11,7 +11,9 @@ truth:
   3. the degraded modes: the estimator without the IMU (on the nominal plant and on one whose
      springs are not the model's), and each stream stopping in the middle of the run (what
      the monitor still knows, and when it says so);
-  4. figures (estimate vs truth: pitch, rear normal force, payload) and the markdown.
+  4. live over DDS: the state estimates the predictor node published in the sample bags
+     (bags/*, recorded with the realistic profile) against the truth recorded beside them;
+  5. figures (estimate vs truth: pitch, rear normal force, payload) and the markdown.
 
 Every number in the markdown is computed by this run (a few minutes on 2 cores; --quick a few
 seconds). Output: OUT/estimation.md and OUT/figures/estimation_*.png.
@@ -29,7 +31,9 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from tipover_monitor.report.estimation_runs import Case, CaseResult
 
-N_STAGES = 4
+N_STAGES = 5
+REPO = Path(__file__).resolve().parents[2]
+SAMPLE_BAGS = ('pick_and_place', 'aggressive', 'low_friction')
 SCENARIOS = ('pick_and_place', 'aggressive', 'work_cycle', 'slow_safe')
 PLANTS = ('heavy_stick', 'hydraulics_slow', 'low_friction', 'payload_com_offset', 'slope_5deg',
           'soft_springs', 'stiff_springs', 'x0_low', 'x0_high', 'campaign_spread')
@@ -93,6 +97,25 @@ def _run_stage(log, key: str, title: str, todo: list[Case]) -> list[CaseResult]:
     return out
 
 
+def _live_stage(log, quick: bool) -> list:  # noqa: ANN001
+    from tipover_monitor.report.estimation_live import live_case
+
+    log.stage('live', 'live over DDS: the sample bags')
+    names = SAMPLE_BAGS[:1] if quick else SAMPLE_BAGS
+    out = []
+    for i, name in enumerate(names, 1):
+        bag = REPO / 'bags' / name
+        if not bag.is_dir():
+            log.step(i, len(names), f'{bag}: not found (skipped)')
+            continue
+        r = live_case(bag)
+        log.step(i, len(names), f'{name}: pitch rms {r.pitch_rms_mrad:.2f} mrad, F_rear rms '
+                                f'{r.fn_rear_rms_kn:.1f} kN, state age {r.age_ms_mean:.0f} ms')
+        out.append(r)
+    log.done(f'{len(out)} bags')
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     args = parser().parse_args(argv)
     # numba, the plant and matplotlib load only once the arguments are good
@@ -117,6 +140,7 @@ def main(argv: list[str] | None = None) -> int:
                              todo['plants']),
         'degraded': _run_stage(log, 'degraded', 'degraded modes', todo['degraded']),
     }
+    live = _live_stage(log, args.quick)
     log.stage('figures', 'figures and markdown')
     written = []
     for r in res['profiles']:
@@ -124,7 +148,7 @@ def main(argv: list[str] | None = None) -> int:
             written.append(plot_case(r, figs))
     if res['plants']:
         written.append(plot_plants(res['plants'], figs))
-    md = write_markdown(out / 'estimation.md', res, written,
+    md = write_markdown(out / 'estimation.md', res, written, live=live,
                         rev=git_rev(), runtime=log.elapsed, quick=args.quick,
                         date=_dt.date.today().isoformat())
     log.done(f'{md} and {len(written)} figures')

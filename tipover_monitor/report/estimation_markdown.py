@@ -140,8 +140,48 @@ def findings(res: dict[str, list[CaseResult]]) -> list[str]:
     return out
 
 
+def _live_lines(live: list) -> list[str]:  # noqa: ANN001
+    if not live:
+        return []
+    out = ['', '## Live over DDS (the sample bags)', '',
+           'The state estimates the predictor node published (`tipover/state_estimate`) in '
+           'the sample bags (`bags/`, recorded with `scripts/record_sample_bags.py`: the '
+           'simulator on the realistic profile, the nodes over DDS on this shared 2-core '
+           'machine), each against the truth at the instant it represents (`state_stamp`). '
+           'Errors before the first lift-off; "back down" is how long after the real rear '
+           'edge bore again the estimate\'s did.', '',
+           '| bag | estimates | OK | pitch rms (mrad) | F_rear rms (kN) | state age mean / p99 '
+           '(ms) | first lift-off (s) | estimate back down after (s) | payload err end (%) |',
+           '|---|---|---|---|---|---|---|---|---|']
+    for r in live:
+        out.append(f'| {r.bag} | {r.n} | {r.ok_pct:.0f} % | {_f(r.pitch_rms_mrad)} | '
+                   f'{_f(r.fn_rear_rms_kn, ".1f")} | {_f(r.age_ms_mean, ".0f")} / '
+                   f'{_f(r.age_ms_p99, ".0f")} | {_f(r.first_lift)} | {_f(r.landed_lag)} | '
+                   f'{_f(r.payload_err_pct, "+.1f")} |')
+    worst = max(live, key=lambda r: r.pitch_rms_mrad)
+    out += ['', f'Live the estimate is older (the node fuses when its rollouts let it: '
+                f'{min(r.age_ms_mean for r in live):.0f}-{max(r.age_ms_mean for r in live):.0f} '
+                f'ms on average, up to {max(r.age_ms_p99 for r in live):.0f} ms at p99) and '
+                f'worse than in the runs above: on `{worst.bag}` the pitch error before the '
+                f'lift-off is {worst.pitch_rms_mrad:.1f} mrad rms. An abrupt start at full '
+                'command (the aggressive run) drives the IMU\'s innovations beyond the gate; the '
+                'filter inflates its covariance and the slope state takes up what the model '
+                'misses. `bag_analyze` on the same bag gives the same estimate (it is in the '
+                'samples, not in the node\'s timing); in the ROS-free runs of the same scenario '
+                'the effect is smaller, and which difference of the live run matters (the '
+                'simulator applies a command 5-15 ms after its stamp; its ticks and the '
+                'deliveries jitter under load) is not pinned down yet. After a lift-off the '
+                'estimate can stay on one edge for seconds '
+                'once the real edge is down (apparently the slope took up the landing): the '
+                'monitor then says TIPPING longer than the machine tips - on the safe side, but '
+                'wrong. Both are the next estimator work (a slope told only at rest, a model '
+                'for the landing impact).']
+    return out
+
+
 def write_markdown(path: Path, res: dict[str, list[CaseResult]], figures: list[str], *,
-                   rev: str, runtime: float, quick: bool, date: str) -> Path:
+                   rev: str, runtime: float, quick: bool, date: str,
+                   live: list | None = None) -> Path:
     lines = [
         '# Estimation: the monitor\'s state estimate against the plant\'s truth',
         '',
@@ -222,6 +262,7 @@ def write_markdown(path: Path, res: dict[str, list[CaseResult]], figures: list[s
     ]
     for r in res['degraded']:
         lines.append(_degraded_row(r))
+    lines += _live_lines(live or [])
     found = findings(res)
     if found:
         lines += ['', '## What it shows', '', *found]
