@@ -18,6 +18,8 @@ class CommandHistory:
         self.timeout = timeout
         self.changes: deque[tuple[float, float, float]] = deque()   # (t, boom, stick)
         self.t_last = -math.inf
+        self._one_t = np.zeros(1)        # the table of one held command (reused)
+        self._one_v = np.zeros((1, 2))
 
     def add(self, t: float, boom: float, stick: float) -> None:
         """A valve command received at ``t``. Only changes are kept (an operator stream
@@ -44,10 +46,15 @@ class CommandHistory:
     def table(self, t0: float, t1: float) -> tuple[np.ndarray, np.ndarray]:
         """(ut, uv) over [t0, t1] for the integrator (``integrator.command_at`` interpolates:
         a change is two points 1 ns apart)."""
+        t_off = self.t_last + self.timeout
+        if (not self.changes or self.changes[-1][0] <= t0) and not t0 < t_off < t1:
+            u = self.at(t0)                 # the common case: one command held throughout
+            self._one_t[0] = t0
+            self._one_v[0, 0], self._one_v[0, 1] = u
+            return self._one_t, self._one_v
         times = [t0]
         vals = [self.at(t0)]
         changes = [c[0] for c in self.changes if t0 < c[0] < t1]
-        t_off = self.t_last + self.timeout
         if t0 < t_off < t1:
             changes.append(t_off)
         for tc in sorted(changes):

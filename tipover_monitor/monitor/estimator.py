@@ -57,6 +57,7 @@ from tipover_monitor.monitor.samples import (
 
 BRISTLE_PSD = 1e-9       # m^2/s: the LuGre bristle model is the model's
 MAX_BASE_RATE = 2.0     # m/s, rad/s: no base moves like this and stands
+PAYLOAD_PERIOD = 0.0195  # s: the payload regression takes a pressure sample at most this often
 SLOPE_CONTACT = 0.05    # each edge's share of the normal load for the IMU to move the slope
 MAX_PITCH = 0.6         # rad: beyond the overturn (0.35) with a slope
 IMU_ROWS = np.array([BO.Z_GYRO, BO.Z_FX, BO.Z_FZ])
@@ -288,6 +289,8 @@ class StateEstimator:
         3900 kg; the base rocks by millimetres, which costs the arm torques little)."""
         assert self.x is not None
         dt = self.stamp - self._t_payload if math.isfinite(self._t_payload) else 0.0
+        if 0.0 < dt < PAYLOAD_PERIOD:
+            return                          # 50 Hz is plenty for a 3 s least squares
         self._t_payload = self.stamp
         if not 0.0 < dt < 0.5:
             return
