@@ -1,10 +1,12 @@
 # SPDX-License-Identifier: Apache-2.0
 """The closed loop on a virtual clock, in one process and deterministic.
 
-* plant: :class:`tipover_monitor.plant.tick.Plant` (the truth model at ``plant_dt``), one tick
-  per ``1 / sample_rate`` s under the command it holds (zero once older than its timeout), as
-  the simulator node steps it; after each tick the sample source's samples (stamped at the
-  tick) reach the predictor ``sensor_latency`` s later;
+* plant (:mod:`tipover_monitor.harness.plants`): by default the truth model
+  (:class:`tipover_monitor.plant.tick.Plant` at ``plant_dt``), one tick per ``1 / sample_rate``
+  s under the command it holds (zero once older than its timeout), the sample source's samples
+  (stamped at the tick) reaching the predictor ``sensor_latency`` s later; or the plant
+  package's simulation (truth machine, sensor models with their own delays, noise and
+  dropouts; ``plant=SimulatedPlant(SimulatorConfig(...))``), as the simulator node steps it;
 * operator: the scenario's valve profile at ``command_rate`` Hz from ``lead_in`` s on (the
   scenario player), for the profile's duration + ``tail``; with the limiter its commands go
   through :class:`~tipover_monitor.monitor.limiter.CommandLimiter`, whose output reaches the
@@ -32,10 +34,9 @@ from typing import Any
 
 import numpy as np
 
+from tipover_monitor.harness.plants import ModelPlant, SimulatedPlant
 from tipover_monitor.harness.result import RunResult
 from tipover_monitor.harness.sources import PERFECT_STREAMS, SampleSource, perfect_samples
-from tipover_monitor.model import ground as GR
-from tipover_monitor.model.rhs import AUX_G
 from tipover_monitor.monitor.config import PredictorConfig, WarningConfig
 from tipover_monitor.monitor.limiter import CommandLimiter, LimiterConfig
 from tipover_monitor.monitor.outcomes import PredictionOutcome, RiskOutcome
@@ -94,22 +95,28 @@ class ClosedLoop:
                  limiter_cfg: LimiterConfig | None = None,
                  timing: LoopTiming | None = None,
                  plant_machine: Any = None,
-                 samples: SampleSource = perfect_samples) -> None:
+                 samples: SampleSource = perfect_samples,
+                 plant: SimulatedPlant | None = None) -> None:
+        """``plant``: the plant package's simulation (its sensor streams; the predictor's
+        default settings then match them); else the truth model ``plant_machine`` (default:
+        the monitor's machine with the scenario's payload and friction) with ``samples``."""
         from tipover_monitor.model import load_machine
-        from tipover_monitor.model.equilibrium import rest_state
         from tipover_monitor.model.scenario import load_scenario
-        from tipover_monitor.plant.tick import Plant
 
         self.scen = load_scenario(scenario) if isinstance(scenario, str) else scenario
         self.timing = tm = timing or LoopTiming()
-        machine = plant_machine or load_machine(
-            payload=self.scen.payload, friction=self.scen.friction or 'nominal')
-        self.plant = Plant(machine, rest_state(machine, self.scen.q4, self.scen.q5),
-                           tm.plant_dt, tm.command_timeout)
-        self.x0_len = machine.params.kinematics.x0
-        self.steps_per_tick = int(round(1.0 / (tm.sample_rate * tm.plant_dt)))
-        self.samples = samples
-        self.pcfg = predictor or perfect_sensor_config()
+        self.plant: ModelPlant | SimulatedPlant
+        if plant is not None:
+            self.plant = plant
+            self.pcfg = predictor or PredictorConfig()
+        else:
+            machine = plant_machine or load_machine(
+                payload=self.scen.payload, friction=self.scen.friction or 'nominal')
+            self.plant = ModelPlant(machine, self.scen.q4, self.scen.q5, plant_dt=tm.plant_dt,
+                                    sample_rate=tm.sample_rate,
+                                    command_timeout=tm.command_timeout,
+                                    sensor_latency=tm.sensor_latency, samples=samples)
+            self.pcfg = predictor or perfect_sensor_config()
         self.cycle = PredictorCycle(self.pcfg)
         self.warn = WarningCycle(warning or WarningConfig())
         self.limiter = CommandLimiter(limiter_cfg or LimiterConfig()) if limiter else None
@@ -128,8 +135,9 @@ class ClosedLoop:
         t_end = t_op_end + tm.command_timeout + 0.05
         tick = 1.0 / tm.sample_rate
         n_ticks = int(math.ceil(t_end / tick))
-        rows = np.full((n_ticks, 10), np.nan)
+        rows: list[tuple[float, ...]] = []
         risk: list[tuple[float, int, float, tuple[float, float, float, float], bool]] = []
+        risk_in: list[tuple[float, ...]] = []
         compute: list[float] = []
         compute_cpu: list[float] = []
         op_u = np.zeros(2)
@@ -137,8 +145,9 @@ class ClosedLoop:
         pred_k = 1
         pred_period = 1.0 / self.pcfg.rate
         warn_period = 1.0 / self.warn.cfg.rate
-        for k in range(1, n_ticks + 1):
-            self._push(k * tick, _PLANT, 'tick', k - 1)
+        k0 = self.plant.first_tick
+        for k in range(k0, n_ticks + k0):
+            self._push(k * tick, _PLANT, 'tick', k - k0)
         n_cmd = int(math.floor((t_op_end - t_start) * tm.command_rate + 1e-9)) + 1
         for j in range(n_cmd):
             self._push(t_start + j / tm.command_rate, _OPERATOR, 'operator', j)
@@ -158,6 +167,10 @@ class ClosedLoop:
             risk.append((r.stamp, r.level, r.min_margin_predicted,
                          (lim.lo[0], lim.hi[0], lim.lo[1], lim.hi[1]),
                          lim.no_safe_stop))
+            p = self.warn.last_pred
+            risk_in.append((r.stamp, r.level, r.margin_now, r.min_margin_predicted,
+                            r.time_to_unload, float(p is not None and p.overturn),
+                            p.payload_estimate if p is not None else math.nan))
             if self.limiter is not None:
                 self._push(r.stamp + tm.limits_latency, _DELIVER, 'limits', _limits_msg(r))
 
@@ -188,18 +201,12 @@ class ClosedLoop:
             if now > t_end:
                 break
             if kind == 'tick':
-                plant.step(self.steps_per_tick, now - tick)
-                x, aux = plant.x, plant.aux
-                rows[payload] = (now, aux[AUX_G + GR.FN_R], aux[AUX_G + GR.FN_F],
-                                 aux[AUX_G + GR.H_A] - self.x0_len,
-                                 aux[AUX_G + GR.H_B] - self.x0_len,
-                                 plant.applied[0], plant.applied[1], op_u[0], op_u[1],
-                                 plant.status)
-                if plant.status != 0:
-                    rows = rows[:payload + 1]
+                new_rows, deliveries, stopped = plant.tick(now)
+                rows.extend((*r[:7], op_u[0], op_u[1], r[7]) for r in new_rows)
+                if stopped:
                     break
-                for s in self.samples(x, now):
-                    self._push(now + tm.sensor_latency, _DELIVER, 'sample', s)
+                for t_rx, s in deliveries:
+                    self._push(t_rx, _DELIVER, 'sample', s)
             elif kind == 'operator':
                 tp = now - t_start
                 op_u = scen.profile.at(tp) if tp <= scen.duration else np.zeros(2)
@@ -227,19 +234,20 @@ class ClosedLoop:
                 assert self.limiter is not None
                 self.limiter.on_limits(None if problem else limits_from_msg(payload), problem,
                                        now)
-        rows = rows[~np.isnan(rows[:, 0])]
+        a = np.array(rows, dtype=float).reshape(-1, 10)
         dt_p = 0.01
         prof = sum(float(np.abs(scen.profile.at(t)).sum())
                    for t in np.arange(0.0, scen.duration, dt_p)) * dt_p
         rk = np.array([r[:3] for r in risk]) if risk else np.zeros((0, 3))
         return RunResult(
             scenario=scen.name, limiter=self.limiter is not None, t_start=t_start,
-            duration=scen.duration, t=rows[:, 0], fn_rear=rows[:, 1], fn_front=rows[:, 2],
-            lift_rear=rows[:, 3], lift_front=rows[:, 4], u_applied=rows[:, 5:7],
-            u_operator=rows[:, 7:9], status=rows[:, 9].astype(int), profile_abs=prof,
+            duration=scen.duration, t=a[:, 0], fn_rear=a[:, 1], fn_front=a[:, 2],
+            lift_rear=a[:, 3], lift_front=a[:, 4], u_applied=a[:, 5:7],
+            u_operator=a[:, 7:9], status=a[:, 9].astype(int), profile_abs=prof,
             risk_t=rk[:, 0], risk_level=rk[:, 1].astype(int), risk_margin=rk[:, 2],
             limits=np.array([r[3] for r in risk]).reshape(-1, 4),
             no_safe_stop=np.array([r[4] for r in risk], bool),
+            risk_inputs=np.array(risk_in, dtype=float).reshape(-1, 7),
             compute_s=np.array(compute), compute_cpu_s=np.array(compute_cpu),
             wall_s=time.perf_counter() - wall0)
 
