@@ -25,6 +25,7 @@ setup(
           for d in sorted(glob('config/sros2/enclaves/*'))],
         (f'share/{PACKAGE}/config/sensors', sorted(glob('config/sensors/*.yaml'))),
         (f'share/{PACKAGE}/config/plants', sorted(glob('config/plants/*.yaml'))),
+        (f'share/{PACKAGE}/config/campaigns', sorted(glob('config/campaigns/*.yaml'))),
     ],
     # Dependencies come from package.xml (rosdep) or requirements/*.txt (pip); the ROS ones
     # are not pip-installable under their ROS names.
@@ -48,6 +49,7 @@ setup(
             'bag_replay = tipover_monitor.bag.replay:main',
             'bag_analyze = tipover_monitor.bag.analyze:main',
             'validation_report = tipover_monitor.report.validation:main',
+            'tipover_campaign = tipover_monitor.campaign.cli:main',
         ],
     },
 )

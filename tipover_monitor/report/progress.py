@@ -46,3 +46,40 @@ class Progress:
     @property
     def elapsed(self) -> float:
         return time.perf_counter() - self.t0
+
+
+class ProgressBar:
+    """A bar with the count, the rate and the ETA of a loop of ``total`` items: redrawn in
+    place on a terminal, else one line per ``every`` s (logs, CI)."""
+
+    def __init__(self, total: int, label: str = '', stream: TextIO | None = None,
+                 every: float = 10.0) -> None:
+        import sys
+
+        self.total, self.label, self.every = total, label, every
+        self._stream = stream or sys.stdout
+        self._tty = bool(getattr(self._stream, 'isatty', lambda: False)())
+        self.t0 = time.perf_counter()
+        self._last = -float('inf')
+
+    def line(self, done: int, extra: str = '') -> str:
+        el = time.perf_counter() - self.t0
+        frac = done / self.total if self.total else 1.0
+        eta = el / done * (self.total - done) if done else float('nan')
+        w = 30
+        bar = '#' * int(round(w * frac)) + '.' * (w - int(round(w * frac)))
+        eta_s = f'{eta:6.0f} s' if eta == eta else '     ? s'
+        return (f'{self.label}[{bar}] {done}/{self.total} {100 * frac:5.1f} % '
+                f'elapsed {el:6.0f} s  ETA {eta_s}  {extra}').rstrip()
+
+    def update(self, done: int, extra: str = '') -> None:
+        now = time.perf_counter()
+        final = done >= self.total
+        if self._tty:
+            end = '\n' if final else ''
+            print('\r' + self.line(done, extra), end=end, file=self._stream, flush=True)
+        elif final or now - self._last >= self.every:
+            print(self.line(done, extra), file=self._stream, flush=True)
+        else:
+            return
+        self._last = now

@@ -1,0 +1,102 @@
+# SPDX-License-Identifier: Apache-2.0
+"""The quick campaign in this process and on a 2-worker loopback cluster: the same records;
+its outputs; a trial re-run alone by id; Ctrl-C keeps the finished trials; the levels
+recomputed from the recorded risk inputs are the recorded ones."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from tipover_monitor.campaign.cli import main
+from tipover_monitor.campaign.engine import run_trials
+from tipover_monitor.campaign.generate import trials_of
+from tipover_monitor.campaign.outputs import TIMING_COLUMNS, read_rows, write_outputs
+from tipover_monitor.campaign.spec import load_campaign
+from tipover_monitor.campaign.thresholds import replay_levels
+from tipover_monitor.campaign.trial import TrialResult
+from tipover_monitor.monitor.config import WarningConfig
+
+SUMMARY_KEYS = {'trials', 'lift_off_trials', 'detected', 'missed', 'missed_any', 'lead_time_s',
+                'false_alarm_rate_per_hour', 'overturned', 'overturned_with_limiter',
+                'motion_delivered', 'payload_error', 'worst', 'partial', 'throughput',
+                'shares', 'thresholds'}
+
+
+def _computed(row: dict) -> dict:
+    return {k: v for k, v in row.items() if k not in TIMING_COLUMNS}
+
+
+@pytest.fixture(scope='module')
+def quick() -> tuple[list[TrialResult], object]:
+    spec = load_campaign('quick')
+    return run_trials(trials_of(spec), workers=0)
+
+
+def test_quick_campaign_in_process_and_on_a_two_worker_cluster_agree(quick, tmp_path):
+    spec = load_campaign('quick')
+    local, info0 = quick
+    dist, info2 = run_trials(trials_of(spec), workers=2)
+    assert info2.mode == 'local-cluster' and info2.workers == 2
+    assert info2.address.startswith('tcp://127.0.0.1:')
+    assert not info0.interrupted and not info2.interrupted and not info2.errors
+    assert [r.trial.id for r in dist] == [r.trial.id for r in local]
+    for a, b in zip(local, dist, strict=True):
+        assert _computed(a.row) == _computed(b.row), a.trial.id
+        np.testing.assert_array_equal(a.risk_inputs, b.risk_inputs)
+    # the generator gives both kinds the campaign is for
+    classes = {r.row['class'] for r in local}
+    assert {'lift_off', 'near_limit'} <= classes
+    s = write_outputs(tmp_path, spec, local, info0, planned=len(local))
+    assert SUMMARY_KEYS <= set(s) and s['partial'] is False and s['trials'] == len(local)
+    assert set(s['lead_time_s']) == {'p5', 'p50', 'p95'}
+    assert s['throughput']['sim_s_per_wall_s'] > 0
+    on_disk = json.loads((tmp_path / 'summary.json').read_text())
+    assert on_disk['lift_off_trials'] == sum(r.row['class'] == 'lift_off' for r in local)
+    assert len(read_rows(tmp_path / 'trials.csv')) == len(local)
+    assert (tmp_path / 'report.png').stat().st_size > 10_000
+    with np.load(tmp_path / 'timelines.npz') as z:
+        np.testing.assert_array_equal(z[f'{local[0].trial.id}/risk_inputs'],
+                                      local[0].risk_inputs)
+
+
+def test_recomputed_levels_are_the_recorded_ones(quick):
+    for r in quick[0]:
+        ri = r.risk_inputs
+        np.testing.assert_array_equal(replay_levels(ri, WarningConfig().risk),
+                                      ri[:, 1].astype(int))
+
+
+def test_a_trial_re_runs_alone_by_its_id(quick, tmp_path, capsys):
+    assert main(['quick', '-o', str(tmp_path), '--trial', '00003', '--no-report']) == 0
+    row = read_rows(tmp_path / 'trials.csv')
+    assert len(row) == 1 and row[0]['id'] == '00003'
+    want = {k: '' if v is None else str(v) for k, v in _computed(quick[0][3].row).items()}
+    assert _computed(row[0]) == want
+    assert 'trials 1/1' in capsys.readouterr().out
+
+
+def test_ctrl_c_keeps_finished_trials_and_marks_the_summary_partial(tmp_path):
+    spec = load_campaign('quick')
+
+    def interrupt(res: TrialResult, done: int) -> None:
+        if done == 2:
+            raise KeyboardInterrupt
+
+    res, info = run_trials(trials_of(spec)[:4], workers=0, on_result=interrupt)
+    assert info.interrupted and len(res) == 2
+    s = write_outputs(tmp_path, spec, res, info, planned=4, report=False)
+    assert s['partial'] is True and s['trials'] == 2 and s['trials_planned'] == 4
+
+
+def test_bad_arguments_are_named(tmp_path, capsys):
+    assert main(['no_such_campaign', '-o', str(tmp_path)]) == 2
+    assert 'no_such_campaign' in capsys.readouterr().err
+    assert main(['quick', '-o', str(tmp_path), '--trial', '999']) == 2
+    assert '--trial' in capsys.readouterr().err
+    assert main(['quick', '-o', str(tmp_path), '--scheduler', 'localhost:8786']) == 2
+    assert 'tcp://' in capsys.readouterr().err
+    assert not Path(tmp_path / 'summary.json').exists()

@@ -1,0 +1,83 @@
+# SPDX-License-Identifier: Apache-2.0
+"""Trials: re-runnable alone by id, paired across the limiter settings, their profiles as the
+generator describes them."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from tipover_monitor.campaign.generate import (
+    ABRUPT_RAMP,
+    Trial,
+    make_trial,
+    parse_trial_id,
+    trials_of,
+)
+from tipover_monitor.campaign.spec import load_campaign
+
+
+def test_a_trial_is_the_same_alone_and_in_its_campaign():
+    spec = load_campaign('standard')
+    alone = [make_trial(spec, i) for i in (0, 5, 400, spec.n_trials - 1)]
+    again = [make_trial(spec, i) for i in (0, 5, 400, spec.n_trials - 1)]
+    assert alone == again
+    quick = load_campaign('quick')
+    assert trials_of(quick)[3] == make_trial(quick, 3)
+
+
+def test_limiter_settings_share_the_scenario_and_the_plant_draw():
+    spec = load_campaign('quick')
+    a, b = make_trial(spec, 4), make_trial(spec, 5)
+    assert (a.limiter, b.limiter) == (False, True)
+    assert (a.times, a.boom, a.stick, a.seed, a.payload) == (b.times, b.boom, b.stick, b.seed,
+                                                           b.payload)
+    c = make_trial(spec, 6)
+    assert c.seed != a.seed and c.times != a.times
+
+
+def test_scenario_files_come_first_each_repeat_with_its_own_seed():
+    spec = load_campaign('standard')
+    files = [make_trial(spec, i) for i in range(0, 2 * sum(s.repeat for s in spec.scenarios),
+                                                 2)]
+    assert all(t.source != 'generated' for t in files)
+    assert len({t.seed for t in files}) == len(files)
+    n_files = 2 * sum(s.repeat for s in spec.scenarios)
+    assert make_trial(spec, n_files).source == 'generated'
+
+
+def test_abrupt_stops_and_reversals_are_in_the_profile():
+    spec = load_campaign('stress')
+    seen_abrupt = seen_rev = False
+    for i in range(0, 60, len(spec.limiter)):
+        t = make_trial(spec, i)
+        if t.source != 'generated':
+            continue
+        v = np.column_stack([t.boom, t.stick])
+        dt = np.diff(t.times)
+        steps = np.abs(np.diff(v, axis=0)).max(axis=1)
+        if t.abrupt_stop:   # some move from a held command to zero within the abrupt ramp
+            seen_abrupt = True
+            assert np.any((dt <= ABRUPT_RAMP + 1e-9) & (steps > 0.0))
+        if t.reversal:      # a command goes to its negative without passing zero
+            seen_rev = True
+            assert np.any(np.all(v[1:] * v[:-1] < 0.0, axis=1) | np.any(v[1:] * v[:-1] < 0.0,
+                                                                       axis=1))
+    assert seen_abrupt and seen_rev
+
+
+def test_change_starts_are_where_the_command_starts_to_move():
+    t = Trial(id='x', index=0, name='x', source='x', q4=0.5, q5=-2.0, payload=1.0,
+              friction=None, slope=0.0, times=(0.0, 0.5, 1.0, 2.0, 2.5, 3.0, 3.1, 4.0),
+              boom=(0.0, 0.0, 0.5, 0.5, 0.0, 0.0, -0.3, -0.3),
+              stick=(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0), duration=5.0, plant='nominal',
+              sensor_profile='perfect', seed=1, limiter=False)
+    np.testing.assert_allclose(t.change_starts(), [0.5, 2.0, 3.0])
+
+
+def test_trial_ids():
+    assert parse_trial_id('00042', 100) == 42 and parse_trial_id('7', 8) == 7
+    with pytest.raises(ValueError, match='00000..00007'):
+        parse_trial_id('8', 8)
+    with pytest.raises(ValueError, match='not a trial id'):
+        parse_trial_id('abc', 8)

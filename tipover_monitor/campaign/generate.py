@@ -1,0 +1,171 @@
+# SPDX-License-Identifier: Apache-2.0
+"""The trials a campaign stands for, each one reproducible from the campaign file and its id.
+
+Trial ``i`` draws from its own generator (``SeedSequence(campaign seed, spawn_key=(i // L,))``
+with ``L`` the number of limiter settings: every drawn scenario and plant runs once per
+limiter setting, so the limiter's cost and benefit are read off pairs). The scenario files
+come first (each ``repeat`` times, with a new plant draw and sensor seed each), then the
+generated scenarios.
+
+A generated scenario (the operator's valve profile, :class:`ValveProfile` knots): segments
+after a gap, each a ramp in, a hold at levels drawn from the ranges and a ramp out, the ramp
+out 0.05 s when the segment is an *abrupt stop*; a *reversal* follows a segment at once by its
+reverse (both commands negated within 0.1 s: the full-speed reversal of the stress cases).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from tipover_monitor.campaign.spec import CampaignSpec, Range
+
+ABRUPT_RAMP = 0.05    # s, an abrupt stop
+REVERSAL_TIME = 0.1   # s, from a command to its reverse
+START = 0.5           # s, before the first segment
+
+
+@dataclass(frozen=True)
+class Trial:
+    """One trial: scenario x plant draw x sensor seed x limiter (plain data, picklable)."""
+
+    id: str
+    index: int
+    name: str                    # scenario name (generated: gen-<scenario index>)
+    source: str                  # 'generated' or the scenario file
+    q4: float
+    q5: float
+    payload: float
+    friction: str | None
+    slope: float                 # rad, seed sense; 0 when the plant file sets its own
+    times: tuple[float, ...]     # valve profile knots
+    boom: tuple[float, ...]
+    stick: tuple[float, ...]
+    duration: float              # s, of the profile
+    plant: str
+    sensor_profile: str
+    seed: int                    # the simulation's seed (plant draw, sensor noise)
+    limiter: bool
+    abrupt_stop: bool = False
+    reversal: bool = False
+
+    def scenario(self) -> object:
+        """The :class:`~tipover_monitor.model.scenario.Scenario` the harness plays."""
+        from tipover_monitor.model.scenario import Scenario
+        from tipover_monitor.model.valve_profile import ValveProfile
+
+        prof = ValveProfile(np.array(self.times), np.column_stack([self.boom, self.stick]))
+        return Scenario(name=self.name, description=f'campaign trial {self.id}', q4=self.q4,
+                        q5=self.q5, payload=self.payload, friction=self.friction,
+                        duration=self.duration, profile=prof, source=self.source)
+
+    def change_starts(self) -> np.ndarray:
+        """Instants (s from the profile start) the operator's command starts to change: a
+        knot after which the profile moves and before which it held (or the first)."""
+        v = np.column_stack([self.boom, self.stick])
+        moving = np.any(np.diff(v, axis=0) != 0.0, axis=1)      # segment i -> i+1 moves
+        starts = [i for i in range(len(moving)) if moving[i] and (i == 0 or not moving[i - 1])]
+        return np.array([self.times[i] for i in starts])
+
+
+def trial_id(index: int) -> str:
+    return f'{index:05d}'
+
+
+def parse_trial_id(text: str, n: int) -> int:
+    """The index of a trial id (``00042`` or ``42``); ValueError naming it if out of range."""
+    try:
+        i = int(text)
+    except ValueError as exc:
+        raise ValueError(f'--trial {text!r}: not a trial id (a number, e.g. 00042)') from exc
+    if not 0 <= i < n:
+        raise ValueError(f'--trial {text!r}: the campaign has trials 00000..{n - 1:05d}')
+    return i
+
+
+def _u(rng: np.random.Generator, r: Range) -> float:
+    return float(r[0]) if r[0] == r[1] else float(rng.uniform(r[0], r[1]))
+
+
+@lru_cache(maxsize=32)
+def _plant_sets_slope(name: str) -> bool:
+    from tipover_monitor.plant.perturbation import load_plant_spec
+
+    return load_plant_spec(name).slope != 0.0
+
+
+def _generated_profile(rng: np.random.Generator, spec: CampaignSpec
+                       ) -> tuple[list[tuple[float, float, float]], bool, bool]:
+    g = spec.generator
+    knots: list[tuple[float, float, float]] = [(0.0, 0.0, 0.0)]
+    t = START
+    abrupt_any = reversal_any = False
+    for _ in range(int(rng.integers(g.segments[0], g.segments[1] + 1))):
+        t += _u(rng, g.gap)
+        u = (round(_u(rng, g.boom), 3), round(_u(rng, g.stick), 3))
+        d = _u(rng, g.duration)
+        ramp = min(_u(rng, g.ramp), d / 3.0)
+        abrupt = bool(rng.uniform() < g.abrupt_stop)
+        reverse = bool(rng.uniform() < g.reversal)
+        knots += [(t, 0.0, 0.0), (t + ramp, *u), (t + d - (ABRUPT_RAMP if abrupt else ramp), *u)]
+        t += d
+        if reverse:
+            d2 = _u(rng, g.duration)
+            t = knots[-1][0] + REVERSAL_TIME
+            knots.append((t, -u[0], -u[1]))
+            t += max(d2 - ramp, 2 * ramp)
+            knots.append((t, -u[0], -u[1]))
+            t += ABRUPT_RAMP if abrupt else ramp
+        knots.append((t, 0.0, 0.0))
+        abrupt_any |= abrupt
+        reversal_any |= reverse
+    out = [knots[0]]
+    for k in knots[1:]:              # strictly increasing knots (drop ties of zero gaps)
+        if k[0] > out[-1][0] + 1e-9:
+            out.append(k)
+        else:
+            out[-1] = (out[-1][0], k[1], k[2]) if k[1:] != (0.0, 0.0) else out[-1]
+    return out, abrupt_any, reversal_any
+
+
+def make_trial(spec: CampaignSpec, index: int) -> Trial:
+    """Trial ``index`` of the campaign (see the module docstring)."""
+    from tipover_monitor.model.scenario import load_scenario
+
+    if not 0 <= index < spec.n_trials:
+        raise IndexError(f'trial {index} outside 0..{spec.n_trials - 1}')
+    n_lim = len(spec.limiter)
+    k, limiter = divmod(index, n_lim)
+    rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence(
+        entropy=spec.seed, spawn_key=(k,))))
+    g = spec.generator
+    plant = spec.plants[int(rng.integers(len(spec.plants)))]
+    seed = int(rng.integers(0, 2 ** 31 - 1))
+    slope = 0.0 if _plant_sets_slope(plant) else round(_u(rng, g.slope), 4)
+    files = [s.file for s in spec.scenarios for _ in range(s.repeat)]
+    common = dict(id=trial_id(index), index=index, plant=plant,
+                  sensor_profile=spec.sensor_profile, seed=seed,
+                  limiter=spec.limiter[limiter], slope=slope)
+    if k < len(files):
+        s = load_scenario(files[k])
+        prof = s.profile
+        return Trial(name=s.name, source=s.source, q4=s.q4, q5=s.q5,
+                     payload=float(s.payload if s.payload is not None else 5000.0),
+                     friction=s.friction, times=tuple(map(float, prof.times)),
+                     boom=tuple(map(float, prof.values[:, 0])),
+                     stick=tuple(map(float, prof.values[:, 1])), duration=s.duration,
+                     **common)  # type: ignore[arg-type]
+    q4, q5 = round(_u(rng, g.q4), 4), round(_u(rng, g.q5), 4)
+    payload = round(_u(rng, g.payload), 1)
+    knots, abrupt, reversal = _generated_profile(rng, spec)
+    times, boom, stick = (tuple(float(k[j]) for k in knots) for j in range(3))
+    return Trial(name=f'gen-{k - len(files):05d}', source='generated', q4=q4, q5=q5,
+                 payload=payload, friction=None, times=times, boom=boom, stick=stick,
+                 duration=round(times[-1] + g.tail, 3), abrupt_stop=abrupt,
+                 reversal=reversal, **common)  # type: ignore[arg-type]
+
+
+def trials_of(spec: CampaignSpec) -> list[Trial]:
+    return [make_trial(spec, i) for i in range(spec.n_trials)]

@@ -1,0 +1,65 @@
+# SPDX-License-Identifier: Apache-2.0
+"""What a campaign leaves in its output directory:
+
+* ``summary.json``: :func:`~tipover_monitor.campaign.metrics.summarize` + the threshold sweeps
+  + the throughput + what was run (campaign file, seed, trials, ``partial``);
+* ``trials.csv``: one row per finished trial (:mod:`~tipover_monitor.campaign.trial`);
+* ``timelines.npz``: per trial its risk-tracker inputs, true unload intervals and decimated
+  timeline (``<id>/risk_inputs`` ...), enough to redraw and re-threshold without re-running;
+* ``report.png``: :mod:`~tipover_monitor.campaign.report`.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from tipover_monitor.campaign.engine import RunInfo
+from tipover_monitor.campaign.metrics import summarize, worst_ids
+from tipover_monitor.campaign.spec import CampaignSpec
+from tipover_monitor.campaign.thresholds import sweeps
+from tipover_monitor.campaign.trial import TrialResult
+
+# the columns that depend on where and when a trial ran, not on what it computed
+TIMING_COLUMNS = ('wall_s', 'compute_mean_ms', 'compute_p99_ms')
+
+
+def write_outputs(out: Path, spec: CampaignSpec, results: list[TrialResult], info: RunInfo, *,
+                  planned: int, report: bool = True) -> dict[str, Any]:
+    out.mkdir(parents=True, exist_ok=True)
+    rows = [r.row for r in results]
+    summary = {'campaign': spec.name, 'campaign_file': spec.source, 'seed': spec.seed,
+               'sensor_profile': spec.sensor_profile, 'plants': list(spec.plants),
+               **summarize(rows, planned=planned, partial=info.interrupted or
+                           len(results) < planned, throughput=info.throughput(results))}
+    if info.errors:
+        summary['errors'] = info.errors
+    summary['thresholds'] = sweeps(results) if results else {}
+    (out / 'summary.json').write_text(json.dumps(summary, indent=2, allow_nan=False) + '\n',
+                                      encoding='utf-8')
+    if rows:
+        with (out / 'trials.csv').open('w', newline='', encoding='utf-8') as fh:
+            w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+            w.writeheader()
+            w.writerows(rows)
+        arrays: dict[str, np.ndarray] = {}
+        for r in results:
+            arrays[f'{r.trial.id}/risk_inputs'] = r.risk_inputs
+            arrays[f'{r.trial.id}/unloads'] = r.unloads
+            arrays[f'{r.trial.id}/timeline'] = r.timeline
+        np.savez_compressed(out / 'timelines.npz', **arrays)   # type: ignore[arg-type]
+        if report:
+            from tipover_monitor.campaign.report import write_report
+
+            write_report(out / 'report.png', results, summary, worst_ids(summary))
+    return summary
+
+
+def read_rows(path: Path) -> list[dict[str, str]]:
+    """The rows of a ``trials.csv`` (as text)."""
+    with path.open(newline='', encoding='utf-8') as fh:
+        return list(csv.DictReader(fh))
