@@ -36,6 +36,8 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-aiohttp</exec_depend>
+  <!-- tipover_campaign's engine (dask.distributed; Debian/Ubuntu python3-distributed) -->
+  <exec_depend>python3-distributed</exec_depend>
   <!-- no Debian/Ubuntu package: rosdep installs it with pip -->
   <exec_depend>python3-rosbags-pip</exec_depend>
 

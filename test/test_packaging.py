@@ -36,7 +36,7 @@ PY_KEYS = {
     'hypothesis': 'python3-hypothesis', 'sympy': 'python3-sympy', 'lxml': 'python3-lxml',
     'catkin_pkg': 'python3-catkin-pkg', 'mcap': 'mcap-ros2-support',
     'mcap_ros2': 'mcap-ros2-support', 'pinocchio': 'pinocchio',
-    'domain_coordinator': 'domain_coordinator',
+    'domain_coordinator': 'domain_coordinator', 'distributed': 'python3-distributed',
     # backports.zstd and lz4 (the MCAP chunks' compressions) come with rosbags, which requires
     # them: the same key
     'backports': 'python3-rosbags-pip', 'lz4': 'python3-rosbags-pip',
@@ -56,7 +56,6 @@ RUNTIME_NOT_IMPORTED = {
     'ros-jazzy-builtin-interfaces': 'tipover_msgs (built into the venv) holds its Time fields',
     'ros-jazzy-std-msgs': 'tipover_msgs (built into the venv) holds std_msgs/Header fields',
     'dask': 'tipover_campaign (campaigns on a distributed engine)',
-    'distributed': 'tipover_campaign (campaigns on a distributed engine)',
 }
 
 
