@@ -44,8 +44,10 @@ def _print_summary(s: dict[str, Any]) -> None:
     print(f'lift-offs {s["lift_off_trials"]}: detected {s["detected"]}, missed {s["missed"]} '
           f'(of {s["missable"]} > 1 s after their cause), missed_any {s["missed_any"]}; '
           f'lead p5/p50/p95 {lt["p5"]}/{lt["p50"]}/{lt["p95"]} s')
-    print(f'false alarms {s["false_alarm_rate_per_hour"]} /h (no limiter, '
-          f'{s["false_alarms"]["hours"]:.3f} h); overturned {s["overturned"]} without limiter, '
+    fa = s['false_alarms']
+    print(f'false alarms {s["false_alarm_rate_per_hour"]} /h (no unload in the horizon; '
+          f'{fa["per_hour_margin"]} /h with the true margin above the warning margin too; no '
+          f'limiter, {fa["hours"]:.3f} h); overturned {s["overturned"]} without limiter, '
           f'{s["overturned_with_limiter"]} with (of {s["trials_with_limiter"]})')
     print(f'throughput: {tp.get("simulated_s")} s simulated in {tp.get("wall_s")} s wall on '
           f'{tp.get("workers")} worker(s) ({tp.get("mode")}): {tp.get("sim_s_per_wall_s")} x '

@@ -27,8 +27,12 @@ def percentiles(v: list[float] | np.ndarray, ps: tuple[int, ...] = (5, 50, 95)
 def _rate(rows: list[dict[str, Any]]) -> dict[str, Any]:
     hours = sum(r['operation_s'] for r in rows) / 3600.0
     n = sum(r['false_alarms'] for r in rows)
+    nm = sum(r['false_alarms_margin'] for r in rows)
     return {'false_alarms': n, 'hours': round(hours, 4),
-            'per_hour': round(n / hours, 2) if hours > 0 else None, 'trials': len(rows)}
+            'per_hour': round(n / hours, 2) if hours > 0 else None,
+            'false_alarms_margin': nm,
+            'per_hour_margin': round(nm / hours, 2) if hours > 0 else None,
+            'trials': len(rows)}
 
 
 def summarize(rows: list[dict[str, Any]], *, planned: int, partial: bool,

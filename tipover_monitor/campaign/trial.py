@@ -9,7 +9,9 @@ The record's times are seconds from the start of the operator's profile (the har
 lift-off is the last instant before it that the operator's command started to change
 (:meth:`Trial.change_starts`); ``missed`` counts only lift-offs more than
 ``MISS_DELAY`` s after it (the monitor cannot be asked to warn of what the operator does
-less than a second before).
+less than a second before). ``false_alarms_margin`` is the stricter count of the warning
+stretches during which (to a horizon after) the *true* margin never fell below the warning
+margin either: warnings that the truth did not bear out even as "near the limit".
 """
 
 from __future__ import annotations
@@ -82,6 +84,8 @@ def run_trial(trial: Trial) -> TrialResult:
     pay = ri[np.isfinite(ri[:, 6]), 6]
     pay_est = float(pay[-1]) if pay.size else math.nan
     n_fa = EV.false_alarms(st, unloads, loop.pcfg.horizon, t_from=t0)
+    low = EV.intervals(r.t, margin < loop.warn.cfg.risk.warning_margin)
+    n_fa_margin = EV.false_alarms(st, low, loop.pcfg.horizon, t_from=t0)
     is_lift = math.isfinite(t_lift)
     near = not is_lift and float(margin[r.t >= t0].min()) < NEAR_LIMIT
     row: dict[str, Any] = {
@@ -107,7 +111,7 @@ def run_trial(trial: Trial) -> TrialResult:
         'missed': bool(is_lift and not math.isfinite(lead) and delay > MISS_DELAY),
         'missed_any': bool(is_lift and not math.isfinite(lead)),
         'warning_stretches': int((st[:, 1] >= t0).sum()) if st.size else 0,
-        'false_alarms': n_fa,
+        'false_alarms': n_fa, 'false_alarms_margin': n_fa_margin,
         'payload_true_kg': _num(plant.payload, 1), 'payload_est_kg': _num(pay_est, 1),
         'payload_error_pct': _num(100.0 * (pay_est - plant.payload) / max(plant.payload, 1.0),
                                   2),
