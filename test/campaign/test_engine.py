@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: Apache-2.0
 """The quick campaign in this process and on a 2-worker loopback cluster: the same records;
-its outputs; a trial re-run alone by id; Ctrl-C keeps the finished trials; the levels
-recomputed from the recorded risk inputs are the recorded ones."""
+its outputs (and the summary recomputed from them); a trial re-run alone by id; Ctrl-C keeps
+the finished trials; the levels recomputed from the recorded risk inputs are the recorded
+ones."""
 
 from __future__ import annotations
 
@@ -14,7 +15,12 @@ import pytest
 from tipover_monitor.campaign.cli import main
 from tipover_monitor.campaign.engine import run_trials
 from tipover_monitor.campaign.generate import trials_of
-from tipover_monitor.campaign.outputs import TIMING_COLUMNS, read_rows, write_outputs
+from tipover_monitor.campaign.outputs import (
+    TIMING_COLUMNS,
+    load_results,
+    read_rows,
+    write_outputs,
+)
 from tipover_monitor.campaign.spec import load_campaign
 from tipover_monitor.campaign.thresholds import replay_levels
 from tipover_monitor.campaign.trial import TrialResult
@@ -61,6 +67,14 @@ def test_quick_campaign_in_process_and_on_a_two_worker_cluster_agree(quick, tmp_
     with np.load(tmp_path / 'timelines.npz') as z:
         np.testing.assert_array_equal(z[f'{local[0].trial.id}/risk_inputs'],
                                       local[0].risk_inputs)
+    # what the run left is enough to recompute the summary without re-running
+    back = load_results(tmp_path, spec)
+    assert [b.row for b in back] == [a.row for a in local]
+    assert [b.trial for b in back] == [a.trial for a in local]
+    again = write_outputs(tmp_path / 'again', spec, back, info0, planned=len(local),
+                          report=False)
+    assert {k: v for k, v in again.items() if k != 'throughput'} == \
+        {k: v for k, v in s.items() if k != 'throughput'}
 
 
 def test_recomputed_levels_are_the_recorded_ones(quick):

@@ -33,6 +33,10 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument('--limit', type=int, default=0,
                    help='run only the first N trials (0: all)')
     p.add_argument('--no-report', action='store_true', help='skip report.png')
+    p.add_argument('--summarize-only', action='store_true',
+                   help='run nothing: recompute summary.json and report.png from the '
+                   'trials.csv and timelines.npz already in OUT_DIR (e.g. after changing the '
+                   'figures, or of a run stopped by Ctrl-C)')
     return p
 
 
@@ -52,6 +56,29 @@ def _print_summary(s: dict[str, Any]) -> None:
     print(f'throughput: {tp.get("simulated_s")} s simulated in {tp.get("wall_s")} s wall on '
           f'{tp.get("workers")} worker(s) ({tp.get("mode")}): {tp.get("sim_s_per_wall_s")} x '
           f'real time, {tp.get("sim_s_per_wall_s_per_core")} x per core')
+
+
+def _summarize_only(args: argparse.Namespace, spec: Any, planned: int) -> int:
+    import json
+
+    from tipover_monitor.campaign.engine import RunInfo
+    from tipover_monitor.campaign.outputs import load_results, write_outputs
+
+    try:
+        results = load_results(args.out, spec)
+    except (ValueError, KeyError) as exc:
+        print(f'tipover_campaign: error: {exc}', file=sys.stderr)
+        return 2
+    info = RunInfo('from files', 0, 0)
+    old = args.out / 'summary.json'
+    tp = json.loads(old.read_text()).get('throughput', {}) if old.is_file() else {}
+    info.interrupted = len(results) < planned
+    summary = write_outputs(args.out, spec, results, info, planned=planned,
+                            report=not args.no_report)
+    summary['throughput'] = tp    # of the run that made the trials, not of this one
+    old.write_text(json.dumps(summary, indent=2, allow_nan=False) + '\n', encoding='utf-8')
+    _print_summary(summary)
+    return 0
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -77,6 +104,9 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     from tipover_monitor.campaign.engine import run_trials
     from tipover_monitor.campaign.outputs import write_outputs
+
+    if args.summarize_only:
+        return _summarize_only(args, spec, len(trials))
     from tipover_monitor.report.progress import ProgressBar
 
     workers = 0 if args.trial else args.workers

@@ -40,7 +40,7 @@ class RunInfo:
                 'warm_up_s': round(self.warm_up_s, 2),
                 'sim_s_per_wall_s': round(rate, 3) if rate else None,
                 'sim_s_per_wall_s_per_core': round(rate / self.cores, 3) if rate else None,
-                'trial_cpu_s': round(sum(r.row['wall_s'] for r in results), 2)}
+                'trials_wall_s': round(sum(r.row['wall_s'] for r in results), 2)}
 
 
 def warm_up() -> float:

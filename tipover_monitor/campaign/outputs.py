@@ -63,3 +63,43 @@ def read_rows(path: Path) -> list[dict[str, str]]:
     """The rows of a ``trials.csv`` (as text)."""
     with path.open(newline='', encoding='utf-8') as fh:
         return list(csv.DictReader(fh))
+
+
+TEXT_COLUMNS = ('id', 'scenario', 'source', 'plant', 'lift_edge', 'class')
+
+
+def _value(key: str, text: str) -> Any:
+    if key in TEXT_COLUMNS:
+        return text
+    if text == '':
+        return None
+    if text in ('True', 'False'):
+        return text == 'True'
+    f = float(text)
+    return int(f) if f.is_integer() and '.' not in text and 'e' not in text else f
+
+
+def load_results(out: Path, spec: CampaignSpec) -> list[TrialResult]:
+    """The trial results a campaign run left in ``out`` (``trials.csv`` + ``timelines.npz``),
+    their trials re-made from the campaign file by index; ValueError naming the file if the
+    directory does not hold them or they do not belong to ``spec``."""
+    from tipover_monitor.campaign.generate import make_trial
+    from tipover_monitor.harness.loop import LoopTiming
+    from tipover_monitor.monitor.config import PredictorConfig
+
+    csv_path, npz_path = out / 'trials.csv', out / 'timelines.npz'
+    if not csv_path.is_file() or not npz_path.is_file():
+        raise ValueError(f'{out}: no trials.csv and timelines.npz of a campaign run')
+    t_start, horizon = LoopTiming().lead_in, PredictorConfig().horizon
+    results = []
+    with np.load(npz_path) as z:
+        for text in read_rows(csv_path):
+            row = {k: _value(k, v) for k, v in text.items()}
+            trial = make_trial(spec, int(row['id']))
+            if trial.name != row['scenario'] or trial.seed != row['seed']:
+                raise ValueError(f'{csv_path}: trial {row["id"]} is not trial {trial.id} of '
+                                 f'{spec.source}')
+            i = row['id']
+            results.append(TrialResult(trial, row, z[f'{i}/risk_inputs'], z[f'{i}/unloads'],
+                                       z[f'{i}/timeline'], t_start, horizon))
+    return results

@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from tipover_monitor.campaign.thresholds import LATE
 from tipover_monitor.campaign.trial import TrialResult
 from tipover_monitor.monitor.codes import LEVEL_NAMES, NOT_KNOWN, TIPPING
 
@@ -22,13 +23,13 @@ def _trade_panel(ax: Any, sweeps: dict[str, Any]) -> None:
         if not pts:
             continue
         x = [p['false_alarms_per_hour'] for p in pts]
-        y = [p['missed_any'] for p in pts]
+        y = [p['late'] for p in pts]
         ax.plot(x, y, style, label=label)
         for p, xi, yi in zip(pts, x, y, strict=True):
             ax.annotate(f'{p["value"]:g}', (xi, yi), fontsize=7, xytext=(3, 3),
                         textcoords='offset points')
     ax.set_xlabel('false alarms per hour (no limiter)')
-    ax.set_ylabel('lift-offs with no warning at lift-off')
+    ax.set_ylabel(f'lift-offs warned < {LATE:g} s ahead or missed')
     ax.set_title('Thresholds: misses vs false alarms', fontsize=10)
     ax.legend(fontsize=7)
     ax.grid(alpha=0.3)

@@ -25,6 +25,7 @@ from tipover_monitor.monitor.risk import PredictionSummary, RiskConfig, RiskTrac
 
 WARNING_MARGINS = (0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35)
 DANGER_TIMES = (0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0)
+LATE = 1.0   # s: a lift-off warned less than this ahead (or not at all) is "late"
 
 
 def replay_levels(risk_inputs: np.ndarray, cfg: RiskConfig) -> np.ndarray:
@@ -42,8 +43,10 @@ def replay_levels(risk_inputs: np.ndarray, cfg: RiskConfig) -> np.ndarray:
 
 def trade(results: list[TrialResult], cfg: RiskConfig, lo: int) -> dict[str, Any]:
     """Misses (lift-offs more than MISS_DELAY s after their cause with no level >= ``lo`` at
-    the lift-off), all misses, and false alarms per hour, over the trials without limiter."""
-    missed = missed_any = fa = 0
+    the lift-off), all misses, late ones (lead < LATE s, misses included: at the lift-off
+    itself the current margin is zero, TIPPING, so DANGER-or-worse is rarely missed outright),
+    and false alarms per hour, over the trials without limiter."""
+    missed = missed_any = late = fa = 0
     hours = 0.0
     leads: list[float] = []
     for res in results:
@@ -56,6 +59,7 @@ def trade(results: list[TrialResult], cfg: RiskConfig, lo: int) -> dict[str, Any
                   else math.nan)
         lead = EV.lead_at(st, t_lift, res.t_start)
         if math.isfinite(t_lift):
+            late += int(not lead >= LATE)
             if math.isfinite(lead):
                 leads.append(lead)
             else:
@@ -64,7 +68,7 @@ def trade(results: list[TrialResult], cfg: RiskConfig, lo: int) -> dict[str, Any
                               row['lift_delay_s'] > MISS_DELAY)
         fa += EV.false_alarms(st, res.unloads, res.horizon, t_from=res.t_start)
         hours += row['operation_s'] / 3600.0
-    return {'missed': missed, 'missed_any': missed_any,
+    return {'missed': missed, 'missed_any': missed_any, 'late': late,
             'false_alarms_per_hour': round(fa / hours, 2) if hours > 0 else None,
             'lead_p50_s': round(float(np.median(leads)), 3) if leads else None}
 
