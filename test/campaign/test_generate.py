@@ -14,7 +14,7 @@ from tipover_monitor.campaign.generate import (
     parse_trial_id,
     trials_of,
 )
-from tipover_monitor.campaign.spec import load_campaign
+from tipover_monitor.campaign.spec import CampaignError, load_campaign, with_overrides
 
 
 def test_a_trial_is_the_same_alone_and_in_its_campaign():
@@ -81,3 +81,17 @@ def test_trial_ids():
         parse_trial_id('8', 8)
     with pytest.raises(ValueError, match='not a trial id'):
         parse_trial_id('abc', 8)
+
+
+def test_another_plant_keeps_the_scenarios_and_seeds():
+    spec = load_campaign('standard')
+    x0 = with_overrides(spec, plant='x0_low', limiter='off')
+    for i in (0, 40, 300):
+        a, b = make_trial(spec, 2 * i), make_trial(x0, i)   # the limiter-off trial of scenario i
+        assert (a.times, a.boom, a.q4, a.payload, a.seed) == (b.times, b.boom, b.q4, b.payload,
+                                                             b.seed)
+        assert (a.plant, b.plant, b.limiter) == ('campaign_spread', 'x0_low', False)
+    with pytest.raises(CampaignError, match='plants'):
+        with_overrides(spec, plant='no_such_plant')
+    with pytest.raises(CampaignError, match='--limiter'):
+        with_overrides(spec, limiter='sometimes')

@@ -32,6 +32,10 @@ def _parser() -> argparse.ArgumentParser:
                    'this process')
     p.add_argument('--limit', type=int, default=0,
                    help='run only the first N trials (0: all)')
+    p.add_argument('--plant', default='', help="run every trial on this plant file instead "
+                   "of the campaign's plants (same scenarios and seeds: model-form studies)")
+    p.add_argument('--limiter', default='', choices=['', 'off', 'on', 'both'],
+                   help="override the campaign's limiter settings")
     p.add_argument('--no-report', action='store_true', help='skip report.png')
     p.add_argument('--summarize-only', action='store_true',
                    help='run nothing: recompute summary.json and report.png from the '
@@ -84,10 +88,11 @@ def _summarize_only(args: argparse.Namespace, spec: Any, planned: int) -> int:
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     from tipover_monitor.campaign.generate import make_trial, parse_trial_id, trials_of
-    from tipover_monitor.campaign.spec import CampaignError, load_campaign
+    from tipover_monitor.campaign.spec import CampaignError, load_campaign, with_overrides
 
     try:
-        spec = load_campaign(args.campaign)
+        spec = with_overrides(load_campaign(args.campaign), plant=args.plant,
+                              limiter=args.limiter)
         if args.trial:
             trials = [make_trial(spec, parse_trial_id(args.trial, spec.n_trials))]
         else:

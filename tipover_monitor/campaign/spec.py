@@ -242,6 +242,27 @@ def load_campaign(name_or_path: str | Path) -> CampaignSpec:
     return spec
 
 
+LIMITER_CHOICES = {'off': (False,), 'on': (True,), 'both': (False, True)}
+
+
+def with_overrides(spec: CampaignSpec, *, plant: str = '', limiter: str = '') -> CampaignSpec:
+    """The campaign with its plants replaced by one plant file and/or its limiter settings by
+    ``off``/``on``/``both``. With one plant file in the campaign and one here, every trial keeps
+    its scenario and seeds: the same scenarios on another plant (model-form studies; with
+    ``limiter`` off, trial ``i`` is the campaign's scenario ``i``)."""
+    from dataclasses import replace
+
+    where = f'{spec.source} (command line)'
+    if limiter:
+        if limiter not in LIMITER_CHOICES:
+            raise CampaignError(f'{where}: --limiter {limiter!r}: expected off, on or both')
+        spec = replace(spec, limiter=LIMITER_CHOICES[limiter])
+    if plant:
+        spec = replace(spec, plants=(plant,), name=f'{spec.name}+{Path(plant).stem}')
+        _check_names(spec, where)
+    return spec
+
+
 def _check_names(spec: CampaignSpec, f: str) -> None:
     from tipover_monitor.model.scenario import ScenarioError, load_scenario
     from tipover_monitor.plant.files import ConfigFileError
