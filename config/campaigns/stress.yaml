@@ -2,8 +2,11 @@
 # The stress campaign: the nasty corners. Full-speed commands of both signs, abrupt stops
 # (0.05 s) and full-speed reversals in most profiles, long holds that run the cylinders into
 # their end stops, overloads up to 8 t, low friction (config/plants/low_friction.yaml), soft
-# springs, a 5 deg slope plant file and generated slopes up to +-6 deg, the stick reversal
-# against its end stop; each without and with the limiter, on the realistic sensors.
+# springs, the 5 deg slope plant file (with its own friction) and generated slopes up to
+# +-0.015 rad (the seed's ground friction, mu_s = 0.05, holds the machine only to 2.9 deg, the
+# low set's 0.02 to 1.1 deg: a steeper draw would slide, and the plant refuses to build it),
+# the stick reversal against its end stop; each without and with the limiter, on the
+# realistic sensors.
 # Format: tipover_monitor/campaign/spec.py.
 schema: tipover_monitor/campaign/1
 name: stress
@@ -19,7 +22,7 @@ scenarios:
 generator:
   initial: {q4: [-0.1, 1.0], q5: [-2.6, -1.4]}
   payload: [4000, 8000]
-  slope: [-0.1, 0.1]
+  slope: [-0.015, 0.015]
   segments: [1, 3]
   duration: [0.8, 5.0]
   gap: [0.0, 0.5]

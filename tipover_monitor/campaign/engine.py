@@ -7,7 +7,9 @@ a short warm-up trial, before the campaign's trials reach it; the warm-up is not
 
 A trial is a pure function of its :class:`~tipover_monitor.campaign.generate.Trial`, so a
 trial's record does not depend on where it ran (tested: in-process vs a 2-worker cluster).
-Ctrl-C stops the run: the finished trials are kept and returned with ``interrupted`` set.
+Ctrl-C stops the run: the finished trials are kept and returned with ``interrupted`` set. A
+trial that fails (e.g. a plant draw whose friction cannot hold the machine on its slope: the
+plant refuses to build it) is listed in ``errors`` by id and the others go on.
 """
 
 from __future__ import annotations
@@ -64,7 +66,11 @@ def _in_process(trials: list[Trial], on_result: OnResult, info: RunInfo) -> list
     t0 = time.perf_counter()
     try:
         for tr in trials:
-            out.append(run_trial(tr))
+            try:
+                out.append(run_trial(tr))
+            except (ValueError, ArithmeticError) as exc:   # a draw that cannot be set up
+                info.errors.append(f'trial {tr.id}: {exc}')
+                continue
             on_result(out[-1], len(out))
     except KeyboardInterrupt:
         info.interrupted = True
@@ -96,10 +102,11 @@ def _on_dask(trials: list[Trial], on_result: OnResult, info: RunInfo, workers: i
         info.warm_up_s = max(w.values()) if w else 0.0
         t0 = time.perf_counter()
         futures = client.map(run_trial, trials, pure=False)
+        ids = {f.key: t.id for f, t in zip(futures, trials, strict=True)}
         try:
             for fut in as_completed(futures):
                 if fut.status == 'error':
-                    info.errors.append(str(fut.exception()))
+                    info.errors.append(f'trial {ids[fut.key]}: {fut.exception()}')
                     continue
                 out.append(fut.result())
                 on_result(out[-1], len(out))
