@@ -4,9 +4,13 @@ by the trial record and by the threshold sweep alike).
 
 * *warning stretch*: consecutive risk outputs at WARNING..TIPPING (STALE/UNKNOWN are not a
   warning); ``(start, end)`` on the run's clock, ``end`` the first output below again;
-* *detected*: the level is WARNING-or-worse at the plant's first lift-off (the last output at
-  or before it); the *lead* counts from the start of that stretch (not before the operator
-  profile starts);
+* *detected*: a warning stretch within one prediction horizon before the plant's first
+  lift-off (it overlaps ``[t_lift - horizon, t_lift]``: the monitor said "an edge unloads
+  within the horizon" or "the margin falls below the warning margin" in time); the *lead*
+  counts from the start of the last such stretch (the latest onset: a warning that came and
+  went and came back counts from its last coming; not before the operator profile starts).
+  The level at the lift-off itself is kept too (``level_at``): a prediction that fails or
+  jumps for one cycle just as the edge leaves is a finding of its own, not a miss;
 * *false alarm*: a stretch with no true unload (an edge's normal force at zero, or lifted)
   from its start to ``horizon`` s after its end.
 """
@@ -41,14 +45,24 @@ def intervals(t: np.ndarray, on: np.ndarray) -> np.ndarray:
     return np.column_stack([t[i0], t[i1]])
 
 
-def lead_at(st: np.ndarray, t_lift: float, t_start: float) -> float:
-    """Lead (s) of the stretch on at ``t_lift``; NaN if none is (a miss) or no lift."""
+def lead_at(st: np.ndarray, t_lift: float, t_start: float, window: float) -> float:
+    """Lead (s) to ``t_lift`` of the last stretch overlapping ``[t_lift - window, t_lift]``;
+    NaN if none does (a miss) or no lift."""
     if not math.isfinite(t_lift):
         return math.nan
-    on = (st[:, 0] <= t_lift) & (st[:, 1] >= t_lift) if st.size else np.zeros(0, bool)
+    on = (st[:, 0] <= t_lift) & (st[:, 1] >= t_lift - window) if st.size else \
+        np.zeros(0, bool)
     if not on.any():
         return math.nan
-    return float(t_lift - max(float(st[on][0, 0]), t_start))
+    return float(t_lift - max(float(st[on][-1, 0]), t_start))
+
+
+def level_at(t: np.ndarray, level: np.ndarray, t_event: float) -> int:
+    """The level of the last output at or before ``t_event`` (-1: none, or no event)."""
+    if not math.isfinite(t_event):
+        return -1
+    i = int(np.searchsorted(t, t_event, side='right')) - 1
+    return int(level[i]) if i >= 0 else -1
 
 
 def false_alarms(st: np.ndarray, unloads: np.ndarray, horizon: float,

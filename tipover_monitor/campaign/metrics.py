@@ -15,6 +15,8 @@ from typing import Any
 
 import numpy as np
 
+from tipover_monitor.monitor.codes import NOT_KNOWN, TIPPING, WARNING
+
 WORST = 10   # trials listed per kind
 
 
@@ -66,6 +68,12 @@ def summarize(rows: list[dict[str, Any]], *, planned: int, partial: bool,
         'missed': sum(r['missed'] for r in rows),
         'missed_any': sum(r['missed_any'] for r in rows),
         'lead_time_s': percentiles([r['lead_s'] for r in lifts if r['detected']]),
+        'level_at_lift_off': {
+            'warning_or_worse': sum(WARNING <= r['level_at_lift'] <= TIPPING for r in lifts),
+            'stale_or_unknown': sum(r['level_at_lift'] in NOT_KNOWN for r in lifts),
+            'below_warning': sum(0 <= r['level_at_lift'] < WARNING for r in lifts),
+            'ids_not_warning': [r['id'] for r in lifts
+                                if not WARNING <= r['level_at_lift'] <= TIPPING][:WORST]},
         'false_alarm_rate_per_hour': fa['per_hour'],
         'false_alarms': fa,
         'false_alarm_rate_by_class': by_class,

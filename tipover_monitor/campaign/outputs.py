@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 from pathlib import Path
 from typing import Any
 
@@ -22,7 +23,7 @@ from tipover_monitor.campaign.engine import RunInfo
 from tipover_monitor.campaign.metrics import summarize, worst_ids
 from tipover_monitor.campaign.spec import CampaignSpec
 from tipover_monitor.campaign.thresholds import sweeps
-from tipover_monitor.campaign.trial import TrialResult
+from tipover_monitor.campaign.trial import TrialResult, detection
 
 # the columns that depend on where and when a trial ran, not on what it computed
 TIMING_COLUMNS = ('wall_s', 'compute_mean_ms', 'compute_p99_ms')
@@ -100,6 +101,11 @@ def load_results(out: Path, spec: CampaignSpec) -> list[TrialResult]:
                 raise ValueError(f'{csv_path}: trial {row["id"]} is not trial {trial.id} of '
                                  f'{spec.source}')
             i = row['id']
-            results.append(TrialResult(trial, row, z[f'{i}/risk_inputs'], z[f'{i}/unloads'],
-                                       z[f'{i}/timeline'], t_start, horizon))
+            ri = z[f'{i}/risk_inputs']
+            lift = row['first_lift_s']   # the detection figures as defined now
+            row.update(detection(ri, lift + t_start if lift is not None else math.nan,
+                                 row['lift_delay_s'] if row['lift_delay_s'] is not None
+                                 else math.nan, t_start, horizon))
+            results.append(TrialResult(trial, row, ri, z[f'{i}/unloads'], z[f'{i}/timeline'],
+                                       t_start, horizon))
     return results

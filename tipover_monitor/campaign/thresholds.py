@@ -57,7 +57,7 @@ def trade(results: list[TrialResult], cfg: RiskConfig, lo: int) -> dict[str, Any
         row = res.row
         t_lift = (row['first_lift_s'] + res.t_start if row['first_lift_s'] is not None
                   else math.nan)
-        lead = EV.lead_at(st, t_lift, res.t_start)
+        lead = EV.lead_at(st, t_lift, res.t_start, res.horizon)
         if math.isfinite(t_lift):
             late += int(not lead >= LATE)
             if math.isfinite(lead):

@@ -53,6 +53,20 @@ def true_margin(fn_r: np.ndarray, fn_f: np.ndarray) -> np.ndarray:
     return np.clip(m, 0.0, None)
 
 
+def detection(ri: np.ndarray, t_lift: float, delay: float, t_start: float,
+              horizon: float) -> dict[str, Any]:
+    """The detection columns of a record from the risk outputs (``events``; times on the
+    run's clock): lead, detected, missed (more than MISS_DELAY s after the cause), missed_any,
+    the level at the lift-off."""
+    st = EV.stretches(ri[:, 0], ri[:, 1].astype(int))
+    lead = EV.lead_at(st, t_lift, t_start, horizon)
+    lift = math.isfinite(t_lift)
+    return {'lead_s': _num(lead, 3), 'detected': bool(lift and math.isfinite(lead)),
+            'missed': bool(lift and not math.isfinite(lead) and delay > MISS_DELAY),
+            'missed_any': bool(lift and not math.isfinite(lead)),
+            'level_at_lift': EV.level_at(ri[:, 0], ri[:, 1].astype(int), t_lift)}
+
+
 def run_trial(trial: Trial) -> TrialResult:
     """Run ``trial`` (deterministic: its seed fixes the plant draw and the sensor noise)."""
     from tipover_monitor.harness.loop import ClosedLoop
@@ -76,7 +90,6 @@ def run_trial(trial: Trial) -> TrialResult:
     edge = '' if not lifted.any() else ('rear' if r.lift_rear[lifted][0] > 0.0 else 'front')
     ri = r.risk_inputs
     st = EV.stretches(ri[:, 0], ri[:, 1].astype(int))
-    lead = EV.lead_at(st, t_lift, t0)
     changes = trial.change_starts() + t0
     before = changes[changes <= t_lift] if math.isfinite(t_lift) else changes[:0]
     cause = float(before[-1]) if before.size else math.nan
@@ -107,9 +120,7 @@ def run_trial(trial: Trial) -> TrialResult:
         'cause_s': _num(cause - t0, 3), 'lift_delay_s': _num(delay, 3),
         'first_warning_s': _num(float(st[st[:, 1] >= t0][0, 0]) - t0
                                 if (st[:, 1] >= t0).any() else math.nan, 3),
-        'lead_s': _num(lead, 3), 'detected': bool(is_lift and math.isfinite(lead)),
-        'missed': bool(is_lift and not math.isfinite(lead) and delay > MISS_DELAY),
-        'missed_any': bool(is_lift and not math.isfinite(lead)),
+        **detection(ri, t_lift, delay, t0, loop.pcfg.horizon),
         'warning_stretches': int((st[:, 1] >= t0).sum()) if st.size else 0,
         'false_alarms': n_fa, 'false_alarms_margin': n_fa_margin,
         'payload_true_kg': _num(plant.payload, 1), 'payload_est_kg': _num(pay_est, 1),
