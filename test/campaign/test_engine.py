@@ -114,3 +114,19 @@ def test_bad_arguments_are_named(tmp_path, capsys):
     assert main(['quick', '-o', str(tmp_path), '--scheduler', 'localhost:8786']) == 2
     assert 'tcp://' in capsys.readouterr().err
     assert not Path(tmp_path / 'summary.json').exists()
+
+
+def test_a_trial_the_plant_refuses_is_listed_by_id_and_the_others_run(tmp_path):
+    """A slope steeper than the ground friction holds (the seed's mu_s = 0.05: 2.9 deg): the
+    plant refuses to build it; the campaign goes on and names it."""
+    from dataclasses import replace
+
+    spec = load_campaign('quick')
+    good = trials_of(spec)[0]
+    bad = replace(good, id='00001', index=1, slope=0.1)
+    res, info = run_trials([bad, good], workers=0)
+    assert [r.trial.id for r in res] == [good.id]
+    assert len(info.errors) == 1 and info.errors[0].startswith('trial 00001:')
+    assert 'friction' in info.errors[0]
+    s = write_outputs(tmp_path, spec, res, info, planned=2, report=False)
+    assert s['trials_failed'] == 1 and s['partial'] is False and s['trials'] == 1

@@ -46,8 +46,9 @@ def _parser() -> argparse.ArgumentParser:
 
 def _print_summary(s: dict[str, Any]) -> None:
     lt, tp = s['lead_time_s'], s['throughput']
-    part = ' (PARTIAL: interrupted or limited)' if s['partial'] else ''
-    print(f'trials {s["trials"]}/{s["trials_planned"]}{part}; shares '
+    part = ' (PARTIAL: interrupted)' if s['partial'] else ''
+    failed = f', {s["trials_failed"]} failed (summary.json errors)' if s['trials_failed'] else ''
+    print(f'trials {s["trials"]}/{s["trials_planned"]}{part}{failed}; shares '
           + ', '.join(f'{k} {100 * v:.0f} %' for k, v in s['shares'].items()))
     print(f'lift-offs {s["lift_off_trials"]}: detected {s["detected"]}, missed {s["missed"]} '
           f'(of {s["missable"]} > 1 s after their cause), missed_any {s["missed_any"]}; '
@@ -75,8 +76,10 @@ def _summarize_only(args: argparse.Namespace, spec: Any, planned: int) -> int:
         return 2
     info = RunInfo('from files', 0, 0)
     old = args.out / 'summary.json'
-    tp = json.loads(old.read_text()).get('throughput', {}) if old.is_file() else {}
-    info.interrupted = len(results) < planned
+    before = json.loads(old.read_text()) if old.is_file() else {}
+    tp = before.get('throughput', {})
+    info.errors = list(before.get('errors', []))
+    info.interrupted = len(results) + len(info.errors) < planned
     summary = write_outputs(args.out, spec, results, info, planned=planned,
                             report=not args.no_report)
     summary['throughput'] = tp    # of the run that made the trials, not of this one

@@ -39,7 +39,8 @@ def _rate(rows: list[dict[str, Any]]) -> dict[str, Any]:
 
 def summarize(rows: list[dict[str, Any]], *, planned: int, partial: bool,
               throughput: dict[str, Any] | None = None) -> dict[str, Any]:
-    """``summary.json`` of the finished trials' rows (see the module docstring)."""
+    """``summary.json`` of the finished trials' rows (see the module docstring); ``partial``:
+    the run was interrupted (Ctrl-C) before every planned trial had run."""
     lifts = [r for r in rows if r['class'] == 'lift_off']
     free = [r for r in rows if not r['limiter']]
     limited = [r for r in rows if r['limiter']]

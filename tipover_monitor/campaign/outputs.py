@@ -35,10 +35,10 @@ def write_outputs(out: Path, spec: CampaignSpec, results: list[TrialResult], inf
     rows = [r.row for r in results]
     summary = {'campaign': spec.name, 'campaign_file': spec.source, 'seed': spec.seed,
                'sensor_profile': spec.sensor_profile, 'plants': list(spec.plants),
-               **summarize(rows, planned=planned, partial=info.interrupted or
-                           len(results) < planned, throughput=info.throughput(results))}
-    if info.errors:
-        summary['errors'] = info.errors
+               'trials_in_campaign': spec.n_trials,
+               **summarize(rows, planned=planned, partial=info.interrupted,
+                           throughput=info.throughput(results)),
+               'trials_failed': len(info.errors), 'errors': info.errors}
     summary['thresholds'] = sweeps(results) if results else {}
     (out / 'summary.json').write_text(json.dumps(summary, indent=2, allow_nan=False) + '\n',
                                       encoding='utf-8')
