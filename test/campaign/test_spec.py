@@ -11,9 +11,9 @@ import pytest
 import yaml
 
 from tipover_monitor.campaign.generate import make_trial
-from tipover_monitor.campaign.spec import BOUNDS, CAMPAIGN_DIR, CampaignError, load_campaign
+from tipover_monitor.campaign.spec import BOUNDS, CampaignError, campaign_dir, load_campaign
 
-SHIPPED = sorted(p.stem for p in CAMPAIGN_DIR.glob('*.yaml'))
+SHIPPED = sorted(p.stem for p in campaign_dir().glob('*.yaml'))
 
 
 def _write(tmp: Path, doc: dict) -> Path:

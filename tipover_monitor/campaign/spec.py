@@ -36,10 +36,7 @@ import math
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 SCHEMA = 'tipover_monitor/campaign/1'
-CAMPAIGN_DIR = Path(__file__).resolve().parents[2] / 'config' / 'campaigns'
 Range = tuple[float, float]
 
 
@@ -170,14 +167,12 @@ def _names(v: Any, where: str) -> tuple[str, ...]:
 
 def campaign_dir() -> Path:
     """Directory of the built-in campaigns (repo config/, else the installed share/)."""
-    if CAMPAIGN_DIR.is_dir():
-        return CAMPAIGN_DIR
-    try:
-        from ament_index_python.packages import get_package_share_directory
+    from tipover_monitor.plant.files import ConfigFileError, config_dir
 
-        return Path(get_package_share_directory('tipover_monitor')) / 'config' / 'campaigns'
-    except Exception as exc:  # noqa: BLE001
-        raise CampaignError(f'campaign directory not found: {exc}') from exc
+    try:
+        return config_dir('campaigns')
+    except ConfigFileError as exc:
+        raise CampaignError(str(exc)) from exc
 
 
 def campaign_path(name_or_path: str | Path) -> Path:
@@ -189,16 +184,14 @@ def campaign_path(name_or_path: str | Path) -> Path:
 def load_campaign(name_or_path: str | Path) -> CampaignSpec:
     """Read and check a campaign file; plant files, the sensor profile and scenario files
     named in it are loaded once here, so a wrong name fails before any trial runs."""
+    from tipover_monitor.plant.files import ConfigFileError, read_yaml
+
     p = campaign_path(name_or_path)
     try:
-        doc = yaml.safe_load(p.read_text(encoding='utf-8'))
-    except OSError as exc:
-        raise CampaignError(f'{p}: cannot read: {exc.strerror or exc}') from exc
-    except yaml.YAMLError as exc:
-        raise CampaignError(f'{p}: not valid YAML: {exc}') from exc
+        doc = read_yaml(p)
+    except ConfigFileError as exc:
+        raise CampaignError(str(exc)) from exc
     f = str(p)
-    if not isinstance(doc, dict):
-        raise CampaignError(f'{f}: expected a mapping at the top level')
     _keys(doc, {'schema', 'name', 'description', 'seed', 'trials', 'sensor_profile', 'plants',
                 'limiter', 'scenarios', 'generator'}, f)
     if doc.get('schema', SCHEMA) != SCHEMA:
