@@ -18,6 +18,8 @@ bag holds a live risk timeline, how closely the offline one reproduces it.
 
     bag_analyze bags/aggressive                      # -> bags/aggressive_analysis{,.png}
     bag_analyze run1 -o out/run1_offline --report out/run1.png --params-file my.params.yaml
+    bag_analyze --fleet day/ -o out/day --workers 2   # every bag under day/, one summary:
+        # out/day/<bag>_analysis{,.png,.json} and out/day/fleet_summary.json
 
 Outputs are written under temporary names and renamed when complete; on any error nothing is
 left at the output paths.
@@ -30,6 +32,7 @@ from __future__ import annotations
 import argparse
 from collections.abc import Callable
 import math
+import os
 from pathlib import Path
 import sys
 import time
@@ -67,10 +70,11 @@ def build_parser() -> argparse.ArgumentParser:
         epilog=__doc__.split('\n\n', 1)[1].rsplit('\n\n', 1)[0] + '\n\n' + EXIT_CODES_HELP
         + f'\n  {ROS_ARGS_HELP} and ignored (no ROS here).',
         formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument('bag', help='rosbag2 folder with joint_states, hydraulic_state (and imu, '
+    ap.add_argument('bag', nargs='?', default=None,
+                    help='rosbag2 folder with joint_states, hydraulic_state (and imu, '
                     'base_odom, valve_cmd)')
     ap.add_argument('-o', '--output', default=None,
-                    help='output bag folder (default: BAG_analysis)')
+                    help='output bag folder (default: BAG_analysis); with --fleet: OUT_DIR')
     ap.add_argument('--report', default=None, help='PNG report (default: OUTPUT.png)')
     ap.add_argument('--no-bag', action='store_true', help='write no output bag')
     ap.add_argument('--no-report', action='store_true', help='write no PNG report')
@@ -89,6 +93,20 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument('--json', default=None, help='also write the summary as JSON here')
     ap.add_argument('-q', '--quiet', action='store_true',
                     help='no progress or warning lines (the summary still counts the warnings)')
+    fl = ap.add_argument_group(
+        'fleet mode', 'analyse every bag under a folder (a directory holding metadata.yaml, '
+        'found recursively; *_analysis outputs skipped), one dask task per bag, with the other '
+        'options above applied to each bag (--jobs default 1 here); writes '
+        'OUT_DIR/<bag>_analysis{,.png,.json} and OUT_DIR/fleet_summary.json (per bag and '
+        'totals: lift-offs warned before / missed, lead p5/p50/p95, failed bags with their '
+        'error, bag-seconds per wall second); exit 1 if a bag failed, the others still run')
+    fl.add_argument('--fleet', default=None, metavar='FOLDER',
+                    help='analyse every bag under FOLDER into -o OUT_DIR (instead of BAG)')
+    fl.add_argument('--workers', type=int, default=os.cpu_count() or 1,
+                    help='worker processes of a loopback dask LocalCluster (default: the '
+                    'cores); 0 runs in this process')
+    fl.add_argument('--scheduler', default='', help='use an existing dask scheduler '
+                    '(tcp://HOST:PORT) instead of a local cluster')
     return ap
 
 
@@ -236,6 +254,13 @@ def _write_outputs(args: argparse.Namespace, inp: Inputs, stale_defs: set[str], 
 def _run(args: argparse.Namespace) -> int:
     if args.jobs < 0:
         raise BagUsageError('--jobs must be >= 0')
+    if args.fleet is not None:
+        if args.bag is not None:
+            raise BagUsageError(f'give either BAG ({args.bag}) or --fleet FOLDER, not both')
+        from tipover_monitor.bag.fleet import run_fleet
+        return run_fleet(args)
+    if args.bag is None:
+        raise BagUsageError('expected BAG (or --fleet FOLDER)')
     s = analyze(args)
     print(s.text())
     return EXIT_OK

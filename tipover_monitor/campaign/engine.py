@@ -14,25 +14,16 @@ plant refuses to build it) is listed in ``errors`` by id and the others go on.
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass, field
-import os
 import time
 
 from tipover_monitor.campaign.generate import Trial
 from tipover_monitor.campaign.trial import TrialResult, run_trial
+from tipover_monitor.distributed_tasks import OnResult, run_info, run_tasks
+from tipover_monitor.distributed_tasks import RunInfo as TaskRunInfo
 
 
-@dataclass
-class RunInfo:
-    mode: str                       # in-process | local-cluster | scheduler
-    workers: int                    # worker processes (in-process: 1)
-    cores: int                      # cores they use (at most the machine's)
-    wall_s: float = 0.0             # from the first trial submitted to the last received
-    warm_up_s: float = 0.0
-    interrupted: bool = False
-    address: str = ''
-    errors: list[str] = field(default_factory=list)
+class RunInfo(TaskRunInfo):
+    """Where and how fast the trials ran (:mod:`tipover_monitor.distributed_tasks`)."""
 
     def throughput(self, results: list[TrialResult]) -> dict[str, float | int | str | None]:
         sim = sum(r.row['sim_s'] for r in results)
@@ -57,82 +48,12 @@ def warm_up() -> float:
     return time.perf_counter() - t0
 
 
-OnResult = Callable[[TrialResult, int], None]
-
-
-def _in_process(trials: list[Trial], on_result: OnResult, info: RunInfo) -> list[TrialResult]:
-    info.warm_up_s = warm_up()
-    out: list[TrialResult] = []
-    t0 = time.perf_counter()
-    try:
-        for tr in trials:
-            try:
-                out.append(run_trial(tr))
-            except (ValueError, ArithmeticError) as exc:   # a draw that cannot be set up
-                info.errors.append(f'trial {tr.id}: {exc}')
-                continue
-            on_result(out[-1], len(out))
-    except KeyboardInterrupt:
-        info.interrupted = True
-    info.wall_s = time.perf_counter() - t0
-    return out
-
-
-def _on_dask(trials: list[Trial], on_result: OnResult, info: RunInfo, workers: int,
-             scheduler: str | None) -> list[TrialResult]:
-    from distributed import Client, LocalCluster, as_completed
-
-    cluster = None
-    client = None
-    out: list[TrialResult] = []
-    futures: list = []
-    try:
-        if scheduler:
-            client = Client(scheduler, timeout='30s')
-        else:
-            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                   host='127.0.0.1', dashboard_address=None,
-                                   worker_dashboard_address=None, silence_logs=40)
-            client = Client(cluster)
-        info.address = str(client.scheduler.address)
-        n = len(client.scheduler_info()['workers'])
-        info.workers = n
-        info.cores = min(n, os.cpu_count() or n) if not scheduler else n
-        w = client.run(warm_up)
-        info.warm_up_s = max(w.values()) if w else 0.0
-        t0 = time.perf_counter()
-        futures = client.map(run_trial, trials, pure=False)
-        ids = {f.key: t.id for f, t in zip(futures, trials, strict=True)}
-        try:
-            for fut in as_completed(futures):
-                if fut.status == 'error':
-                    info.errors.append(f'trial {ids[fut.key]}: {fut.exception()}')
-                    continue
-                out.append(fut.result())
-                on_result(out[-1], len(out))
-        except KeyboardInterrupt:
-            info.interrupted = True
-            client.cancel(futures)
-        info.wall_s = time.perf_counter() - t0
-    finally:
-        if client is not None:
-            client.close()
-        if cluster is not None:
-            cluster.close()
-    return out
-
-
 def run_trials(trials: list[Trial], *, workers: int, scheduler: str | None = None,
                on_result: OnResult = lambda r, i: None) -> tuple[list[TrialResult], RunInfo]:
     """Run ``trials`` (see the module docstring); the results come back sorted by index."""
-    if scheduler:
-        info = RunInfo('scheduler', 0, 0)
-        out = _on_dask(trials, on_result, info, 0, scheduler)
-    elif workers <= 0:
-        info = RunInfo('in-process', 1, 1)
-        out = _in_process(trials, on_result, info)
-    else:
-        info = RunInfo('local-cluster', workers, min(workers, os.cpu_count() or workers))
-        out = _on_dask(trials, on_result, info, workers, None)
+    info = run_info(RunInfo, workers, scheduler)
+    out: list[TrialResult] = run_tasks(run_trial, trials, [f'trial {t.id}' for t in trials],
+                                       info, workers=workers, scheduler=scheduler,
+                                       warm_up=warm_up, on_result=on_result)
     out.sort(key=lambda r: r.trial.index)
     return out, info
