@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 import os
 import time
 from typing import Any, TypeVar
+import warnings
 
 OnResult = Callable[[Any, int], None]
 Info = TypeVar('Info', bound='RunInfo')
@@ -67,9 +68,12 @@ def _on_dask(fn: Callable[[Any], Any], items: Sequence[Any], names: Sequence[str
         if scheduler:
             client = Client(scheduler, timeout='30s')
         else:
-            cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                   host='127.0.0.1', dashboard_address=None,
-                                   worker_dashboard_address=None, silence_logs=40)
+            with warnings.catch_warnings():
+                # its HTTP server (on 127.0.0.1 too) moves to a free port when 8787 is taken
+                warnings.filterwarnings('ignore', 'Port .* is already in use', UserWarning)
+                cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                       host='127.0.0.1', dashboard_address=None,
+                                       worker_dashboard_address=None, silence_logs=40)
             client = Client(cluster)
         info.address = str(client.scheduler.address)
         n = len(client.scheduler_info()['workers'])
