@@ -202,7 +202,7 @@ def run_fleet(args: argparse.Namespace) -> int:
 
     info = run_info(RunInfo, args.workers, args.scheduler or None)
     try:
-        records = run_tasks(analyze_bag, jobs, [j.bag for j in jobs], info,
+        records = run_tasks(analyze_bag, jobs, [j.rel for j in jobs], info,
                             workers=args.workers, scheduler=args.scheduler or None,
                             on_result=on_result, expected=())
     finally:
