@@ -59,6 +59,11 @@ def _raises_odd() -> None:
     raise _Odd(1.5, 'diverged')
 
 
-def test_exception_that_does_not_unpickle_still_names_the_problem() -> None:
+def test_exception_that_does_not_unpickle_still_names_the_problem(monkeypatch) -> None:
+    import copyreg
+
+    # importing dask.distributed (bag_analyze --fleet, the campaign engine) installs tblib's
+    # reducer of every exception class, which would make _Odd unpickle: not the case tested
+    monkeypatch.delitem(copyreg.dispatch_table, _Odd, raising=False)
     with pytest.raises(RuntimeError, match='diverged at 1.5 s'):
         ForkedCall(_raises_odd).result(timeout=30)

@@ -258,7 +258,7 @@ def _run(args: argparse.Namespace) -> int:
         if args.bag is not None:
             raise BagUsageError(f'give either BAG ({args.bag}) or --fleet FOLDER, not both')
         from tipover_monitor.bag.fleet import run_fleet
-        return run_fleet(args)
+        return run_fleet(args, analyze)
     if args.bag is None:
         raise BagUsageError('expected BAG (or --fleet FOLDER)')
     s = analyze(args)

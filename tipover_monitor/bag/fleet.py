@@ -15,6 +15,7 @@ bag and the options: identical in-process and on a cluster (tested); only ``wall
 from __future__ import annotations
 
 import argparse
+from collections.abc import Callable
 from dataclasses import dataclass
 import json
 import os
@@ -63,6 +64,7 @@ class BagJob:
     bag: str          # path
     rel: str          # relative to the fleet folder: the record's name and the output prefix
     args: argparse.Namespace
+    analyze: Callable[[argparse.Namespace], Any]   # bag.analyze.analyze (passed: no cycle)
 
 
 def _record(rel: str, s: Any) -> dict[str, Any]:
@@ -89,11 +91,9 @@ def analyze_bag(job: BagJob) -> dict[str, Any]:
     """One bag's record (a dask task: never raises for a bad bag, it says what was wrong)."""
     import time
 
-    from tipover_monitor.bag.analyze import analyze
-
     t0 = time.perf_counter()
     try:
-        rec = _record(job.rel, analyze(job.args))
+        rec = _record(job.rel, job.analyze(job.args))
     except Interrupted as exc:          # Ctrl-C: the run stops (the engine keeps the others)
         raise KeyboardInterrupt from exc
     except BagError as exc:
@@ -106,7 +106,8 @@ def analyze_bag(job: BagJob) -> dict[str, Any]:
     return rec
 
 
-def jobs_of(args: argparse.Namespace, folder: Path, out: Path) -> list[BagJob]:
+def jobs_of(args: argparse.Namespace, folder: Path, out: Path,
+            analyze: Callable[[argparse.Namespace], Any]) -> list[BagJob]:
     jobs = []
     for bag in find_bags(folder, out):
         rel = bag.relative_to(folder).as_posix()
@@ -116,7 +117,7 @@ def jobs_of(args: argparse.Namespace, folder: Path, out: Path) -> list[BagJob]:
         a.bag, a.output, a.fleet = str(bag), str(base), None
         a.report, a.json, a.quiet = str(base) + '.png', str(base) + '.json', True
         a.jobs = args.jobs or 1        # the bags run in parallel: one rollout thread each
-        jobs.append(BagJob(str(bag), rel, a))
+        jobs.append(BagJob(str(bag), rel, a, analyze))
     return jobs
 
 
@@ -166,9 +167,9 @@ def fleet_text(s: dict[str, Any]) -> str:
     return '\n'.join(lines)
 
 
-def run_fleet(args: argparse.Namespace) -> int:
-    """The fleet mode of ``bag_analyze`` (see the module docstring); its exit code: 0, 1 if a
-    bag failed, 130 if interrupted."""
+def run_fleet(args: argparse.Namespace, analyze: Callable[[argparse.Namespace], Any]) -> int:
+    """The fleet mode of ``bag_analyze``: ``analyze`` (``bag.analyze.analyze``) over every bag
+    (see the module docstring); its exit code: 0, 1 if a bag failed, 130 if interrupted."""
     if args.output is None:
         raise BagUsageError('--fleet needs -o OUT_DIR')
     given = [f'--{k}' for k in ('report', 'json') if getattr(args, k) is not None]
@@ -178,7 +179,7 @@ def run_fleet(args: argparse.Namespace) -> int:
     if args.scheduler and not args.scheduler.startswith(('tcp://', 'tls://')):
         raise BagUsageError(f'--scheduler {args.scheduler!r}: expected tcp://HOST:PORT')
     folder, out = Path(args.fleet), Path(args.output)
-    jobs = jobs_of(args, folder, out)
+    jobs = jobs_of(args, folder, out, analyze)
     if not jobs:
         raise BagOpenError(f'{folder}: no bag (directory with metadata.yaml) found')
     summary_path = out / SUMMARY
