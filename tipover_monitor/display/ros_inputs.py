@@ -83,4 +83,16 @@ def subscribe_inputs(node: Any, state: DisplayState, settings: InputSettings,
                                  _live_qos(reliable))
 
 
-__all__ = ['subscribe_inputs']
+def input_state(node: Any, settings: InputSettings, max_points: int) -> DisplayState:
+    """The display state of the machine file in ``settings`` (the seed's 215B if none), fed
+    by the subscriptions :func:`subscribe_inputs` creates on ``node``. Raises
+    ``MachineFileError`` for a machine file that cannot be read."""
+    from tipover_monitor.model.machine_file import load_machine_params
+
+    machine = load_machine_params(settings.machine_file or None)
+    state = DisplayState(machine, settings.no_data_timeout, settings.pitch_source)
+    subscribe_inputs(node, state, settings, max_points)
+    return state
+
+
+__all__ = ['input_state', 'subscribe_inputs']

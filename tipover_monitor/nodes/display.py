@@ -22,11 +22,10 @@ import ipaddress
 
 from rclpy.node import Node
 
-from tipover_monitor.display.ros_inputs import subscribe_inputs
+from tipover_monitor.display.ros_inputs import input_state
 from tipover_monitor.display.server import DisplayServer, DisplayServerError
 from tipover_monitor.display.settings import DisplaySettings
-from tipover_monitor.display.state import DisplayState
-from tipover_monitor.model.machine_file import MachineFileError, load_machine_params
+from tipover_monitor.model.machine_file import MachineFileError
 from tipover_monitor.nodes import parameters as PR
 from tipover_monitor.nodes._common import ConfigError, NodeHelp, run_node
 
@@ -45,11 +44,9 @@ class DisplayNode(Node):
         s: DisplaySettings = PR.declare_settings(self, DisplaySettings, apply=self.apply)
         self.settings = s
         try:
-            machine = load_machine_params(s.inputs.machine_file or None)
+            self.state = input_state(self, s.inputs, s.chart_points)
         except MachineFileError as exc:
             raise ConfigError(f'machine_file: {exc}') from exc
-        self.state = DisplayState(machine, s.inputs.no_data_timeout, s.inputs.pitch_source)
-        subscribe_inputs(self, self.state, s.inputs, s.chart_points)
         if not ipaddress.ip_address(s.bind_address).is_loopback:
             self.get_logger().warning(f'bind_address {s.bind_address} is not loopback: the '
                                       'display is reachable from that network')

@@ -25,10 +25,9 @@ from typing import Any
 from rclpy.node import Node
 
 from tipover_monitor.display import marker_specs as MS
-from tipover_monitor.display.ros_inputs import subscribe_inputs
+from tipover_monitor.display.ros_inputs import input_state
 from tipover_monitor.display.settings import MarkerSettings
-from tipover_monitor.display.state import DisplayState
-from tipover_monitor.model.machine_file import MachineFileError, load_machine_params
+from tipover_monitor.model.machine_file import MachineFileError
 from tipover_monitor.nodes import parameters as PR
 from tipover_monitor.nodes._common import ConfigError, NodeHelp, run_node
 
@@ -63,11 +62,9 @@ class MarkersNode(Node):
         s: MarkerSettings = PR.declare_settings(self, MarkerSettings, apply=self.apply)
         self.settings = s
         try:
-            machine = load_machine_params(s.inputs.machine_file or None)
+            self.state = input_state(self, s.inputs, CHART_POINTS)
         except MachineFileError as exc:
             raise ConfigError(f'machine_file: {exc}') from exc
-        self.state = DisplayState(machine, s.inputs.no_data_timeout, s.inputs.pitch_source)
-        subscribe_inputs(self, self.state, s.inputs, CHART_POINTS)
         self.Marker, self.MarkerArray = Marker, MarkerArray
         self.kinds = {'line_strip': Marker.LINE_STRIP, 'line_list': Marker.LINE_LIST,
                       'sphere': Marker.SPHERE, 'arrow': Marker.ARROW,
