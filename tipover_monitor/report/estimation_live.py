@@ -32,15 +32,11 @@ class LiveResult:
     payload_err_pct: float     # last estimate
 
 
-def _stamp(m: object) -> float:
-    st = m.header.stamp  # type: ignore[attr-defined]
-    return float(st.sec + st.nanosec * 1e-9)
-
-
 def live_case(bag: Path) -> LiveResult:
     """Compare every published state estimate of ``bag`` with the truth at its state stamp
     (the instant it represents; the truth interpolated at 100 Hz)."""
     from tipover_monitor.bag import bagio
+    from tipover_monitor.conversions.stamps import is_zero, stamp_to_seconds
 
     est: list[tuple[float, float, float, float, float, int]] = []
     tru: list[tuple[float, ...]] = []
@@ -52,14 +48,13 @@ def live_case(bag: Path) -> LiveResult:
             m = r.decode(t, raw)
             if t is se:
                 n_all += 1
-                s = m.state_stamp
-                if s.sec == 0 and s.nanosec == 0:
+                if is_zero(m.state_stamp):
                     continue                    # no state yet (NO_STATE)
-                est.append((s.sec + s.nanosec * 1e-9, m.pitch, m.normal_force_rear,
+                est.append((stamp_to_seconds(m.state_stamp), m.pitch, m.normal_force_rear,
                             m.state_age, m.payload, m.status))
             else:
-                tru.append((_stamp(m), m.pitch, m.normal_force_rear, m.lift_rear, m.payload,
-                            m.status))
+                tru.append((stamp_to_seconds(m.header.stamp), m.pitch, m.normal_force_rear,
+                            m.lift_rear, m.payload, m.status))
     e = np.array(est, dtype=float)
     g = np.array(tru, dtype=float)
     g = g[np.argsort(g[:, 0])]
