@@ -45,7 +45,8 @@ class CommandHistory:
 
     def table(self, t0: float, t1: float) -> tuple[np.ndarray, np.ndarray]:
         """(ut, uv) over [t0, t1] for the integrator (``integrator.command_at`` interpolates:
-        a change is two points 1 ns apart)."""
+        a change is two points 1 ns apart). The one-row table of a command held throughout
+        is the same two arrays each call: use it before the next call."""
         t_off = self.t_last + self.timeout
         if (not self.changes or self.changes[-1][0] <= t0) and not t0 < t_off < t1:
             u = self.at(t0)                 # the common case: one command held throughout

@@ -71,7 +71,6 @@ class PredictorCycle:
         self.machine = self.pred.machine
         self.est = StateEstimator(self.machine, cfg.payload_prior, cfg.estimator,
                                   cfg.command_timeout)
-        self._t_command = -math.inf
         self.gate = InputGate(input_limits(self.machine, cfg.plausibility),
                               cfg.input_timeout, cfg.future_tolerance)
         self.u = np.zeros(2)
@@ -132,9 +131,7 @@ class PredictorCycle:
         t = stamp_ns * 1e-9
         if not now - self.cfg.input_timeout <= t <= now + self.cfg.future_tolerance:
             t = now
-        t = max(t, self._t_command)
-        self._t_command = t
-        return t
+        return max(t, self.est.commands.t_last)
 
     def pending_time(self) -> float:
         """When a command that arrived too soon after the last cycle gets its own cycle
