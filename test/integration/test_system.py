@@ -113,14 +113,22 @@ def test_state_topics_arrive_at_rate(launch_process, probe):
 
 
 def test_pick_and_place_risk_rises_and_falls(launch_process, probe):
+    """The rear edge lifts ~30 mm for ~1 s and sets down; the arm then holds the payload far
+    out (true margin 0.085, near the WARNING band): the risk must fall from its peak once the
+    machine stands again. CI once saw it still at TIPPING 9 s after the landing (the estimate
+    left on the front edge, before the rest re-lock of monitor/rest_relock.py): waited for,
+    bounded."""
     start_monitor(launch_process, probe, 'pick_and_place')
     t0 = play(launch_process, probe, 'pick_and_place')
-    probe.spin_for(1.5)
-    levels = [m.level for t, m in probe.msgs['tipover/risk'] if t >= t0
-              and m.level not in STALE_LEVELS]
-    peak = max(levels)
+
+    def levels() -> list[int]:
+        return [m.level for t, m in probe.msgs['tipover/risk'] if t >= t0
+                and m.level not in STALE_LEVELS]
+
+    peak = max(levels())
     assert peak >= TipOverRisk.LEVEL_CAUTION, 'risk never rose'
-    assert levels[-1] < peak, f'risk did not fall back (peak {peak}, end {levels[-1]})'
+    fell = probe.wait_for(lambda: levels()[-1] < peak, 8.0)
+    assert fell, f'risk did not fall back (peak {peak}, end {levels()[-1]})'
     assert all(st == 0 for _, _, st in lift_series(probe)), 'machine overturned'
 
 

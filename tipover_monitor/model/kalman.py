@@ -52,6 +52,15 @@ def kalman_update(s: Array, Pc: Array, y: Array, H: Array, R_diag: Array,
     return nis
 
 
+def odom_update(s: Array, Pc: Array, z: Array, var: Array) -> None:
+    """Update of the base filter (``base_observer``: s[0:5] = heave, pitch, skid rate, heave
+    rate, pitch rate) with odometry z = (q2, q3, qd1, qd2, qd3) of variances ``var``."""
+    H = np.zeros((5, s.shape[0]))
+    for i in range(5):
+        H[i, i] = 1.0
+    kalman_update(s, Pc, z - s[:5], H, var, np.inf, np.ones(s.shape[0], dtype=np.bool_))
+
+
 @njit(cache=True, nogil=True, error_model='numpy')
 def joint_predict(js: Array, Jp: Array, dt: float, jerk_psd: float) -> None:
     """js (2, 3): (q, qd, qdd) of boom and stick; Jp (2, 3, 3) covariances; white jerk of

@@ -43,7 +43,8 @@ from tipover_monitor.model.machine import Machine
 from tipover_monitor.model.rhs import AUX_G, N_AUX
 from tipover_monitor.monitor.command_history import CommandHistory
 from tipover_monitor.monitor.estimator_config import EstimatorConfig
-from tipover_monitor.monitor.estimator_init import initial_state
+from tipover_monitor.monitor.estimator_init import initial_state, rest_base
+from tipover_monitor.monitor.rest_relock import REST_SHARE, RestWatch
 from tipover_monitor.monitor.samples import (
     IMU,
     HydraulicSample,
@@ -62,6 +63,7 @@ SLOPE_CONTACT = 0.05    # each edge's share of the normal load for the IMU to mo
 MAX_PITCH = 0.6         # rad: beyond the overturn (0.35) with a slope
 IMU_ROWS = np.array([BO.Z_GYRO, BO.Z_FX, BO.Z_FZ])
 IMU_ROWS_PITCH = np.array([BO.Z_GYRO, BO.Z_FX, BO.Z_FZ, BO.Z_PITCH])
+ODOM_VAR = np.array([1e-6, 1e-6, 1e-4, 1e-4, 1e-4])   # heave, pitch, their rates and skid's
 INITIAL_STD = np.array([0.01, 0.01, 0.02, 0.02, 0.02, 1e-3, 1e-3, 0.15, 0.01])  # s at start (BO)
 
 
@@ -102,6 +104,7 @@ class StateEstimator:
         self.n_outliers = 0
         self.n_diverged = 0
         self.n_lost = 0
+        self.rest = RestWatch()         # re-locks a model left on one edge at rest
         self.lost = ''                  # why the last state was dropped
         self.last_nis = math.nan
         self._fn = np.empty(N_GA)
@@ -220,12 +223,7 @@ class StateEstimator:
             return                          # the pose cannot stand statically: wait
         x, slope = got
         self.s[:] = 0.0
-        BO.read_base(x, self.s)
-        self.s[BO.S_SLOPE] = slope
-        std = INITIAL_STD.copy()
-        if not self.has_imu:
-            std[BO.S_SLOPE] = std[BO.S_BG] = 0.0
-        self.Pc = np.diag(std ** 2)
+        self._set_base(x, slope)
         for j in range(2):
             self.js[j] = (x[3 + j], x[8 + j], 0.0)
             self.Jp[j] = np.diag([self.cfg.joint_noise ** 2, self.cfg.joint_rate_noise ** 2,
@@ -235,7 +233,6 @@ class StateEstimator:
         for qd in self.pending.values():
             while qd and qd[0].stamp <= t:
                 qd.popleft()
-        BO.set_slope(self.P, slope)
         BO.base_jacobian(self.x, np.zeros(2), self.P, self._qdd, self._J, self.aux)
 
     def _advance(self, t: float) -> None:
@@ -322,18 +319,40 @@ class StateEstimator:
         BO.clamp_bristles(self.s, self.x, self.z_max)
         self.last_nis = nis
         self.n_imu += 1
-        if not nis <= cfg.gate_nis:
-            self.n_outliers += 1
+        self.n_outliers += int(not nis <= cfg.gate_nis)
+        ground_forces(self.x[0:5], self.x[5:10], self.x[10], self.x[11], self.P, self._fn)
+        on_edge = min(self._fn[FN_R], self._fn[FN_F]) <= REST_SHARE * sum(self._fn[[FN_R, FN_F]])
+        got = self.rest.observe(m.stamp, z[0] - self.s[BO.S_BG], z[1], z[2],
+                                (self.js[0, 1], self.js[1, 1]), on_edge)
+        if got is not None:
+            self._relock(got)
+
+    def _relock(self, fxz: tuple[float, float]) -> None:
+        """The base settled anew on the slope the still IMU's gravity implies
+        (``monitor/rest_relock.py``); unchanged where the pose cannot stand on both edges."""
+        assert self.x is not None
+        got = rest_base(self.machine, float(self.x[3]), float(self.x[4]), float(self.x[0]),
+                        fxz, self.cfg.assumed_slope)
+        if got is not None:
+            self.x[0:3], self.x[5:8], self.x[10:12] = got[0][0:3], 0.0, got[1]
+            self._set_base(self.x, got[2], bias_var=self.Pc[BO.S_BG, BO.S_BG])
+            self.rest.n_relocks += 1
+
+    def _set_base(self, x: np.ndarray, slope: float, bias_var: float | None = None) -> None:
+        """The base filter from x on ``slope``, initial covariance (``bias_var``: the bias's)."""
+        BO.read_base(x, self.s)
+        self.s[BO.S_SLOPE] = slope
+        std = INITIAL_STD.copy()
+        if not self.has_imu:
+            std[BO.S_SLOPE] = std[BO.S_BG] = 0.0
+        self.Pc = np.diag(std ** 2)
+        if bias_var is not None:
+            self.Pc[BO.S_BG, BO.S_BG] = bias_var
+        BO.set_slope(self.P, slope)
 
     def _update_odom(self, m: OdomSample) -> None:
         assert self.x is not None
-        H = np.zeros((5, BO.N_S))
-        for i in range(5):
-            H[i, i] = 1.0
-        z = np.array([m.q[1], m.q[2], m.qd[0], m.qd[1], m.qd[2]])
-        y = z - self.s[:5]
-        var = np.array([1e-6, 1e-6, 1e-4, 1e-4, 1e-4])
-        KF.kalman_update(self.s, self.Pc, y, H, var, np.inf, np.ones(BO.N_S, dtype=bool))
+        KF.odom_update(self.s, self.Pc, np.array([m.q[1], m.q[2], *m.qd]), ODOM_VAR)
         BO.clamp_bristles(self.s, self.x, self.z_max)
 
     # --- outputs --------------------------------------------------------------------------

@@ -30,6 +30,19 @@ def slope_error_bearing_mrad(r: CaseResult) -> float:
     return 1e3 * float(d.max()) if d.size else math.nan
 
 
+def phantom_edge_s(r: CaseResult) -> float:
+    """Seconds the estimate holds an edge unloaded (under 1 % of the load) while the truth's
+    carries 3 % or more: the monitor says TIPPING on a machine that stands (after a landing
+    the estimate can stay on one edge; ``monitor/rest_relock.py``)."""
+    s = r.series
+    est = np.minimum(s.fn_rear[:, 0], s.fn_front[:, 0]) / np.maximum(
+        s.fn_rear[:, 0] + s.fn_front[:, 0], 1.0)
+    tru = np.minimum(s.fn_rear[:, 1], s.fn_front[:, 1]) / np.maximum(
+        s.fn_rear[:, 1] + s.fn_front[:, 1], 1.0)
+    dt = float(np.median(np.diff(s.t))) if len(s.t) > 1 else 0.0
+    return dt * float(np.sum(~s.stale & (est < 0.01) & (tru >= 0.03)))
+
+
 def _row(r: CaseResult, first: str) -> str:
     e = r.errors
     return (f'| {first} | {_f(e.pitch_rms_mrad)} / {_f(e.pitch_max_mrad)} | '
@@ -37,12 +50,13 @@ def _row(r: CaseResult, first: str) -> str:
             f'{_f(e.fn_rear_rms_kn, ".1f")} / {_f(e.fn_rear_max_kn, ".1f")} | '
             f'{_f(e.payload_err_5s_pct, "+.1f")} / {_f(e.payload_err_pct, "+.1f")} | '
             f'{_f(slope_error_bearing_mrad(r), ".1f")} | {_f(e.state_age_ms, ".1f")} | '
-            f'{_status(r)} | {_f(r.first_lift)} |')
+            f'{_f(phantom_edge_s(r), ".1f")} | {_status(r)} | {_f(r.first_lift)} |')
 
 
 HEAD = ('| {0} | pitch rms / max (mrad) | heave rms / max (mm) | F_rear rms / max (kN) | '
         'payload err at 5 s / end (%) | slope err, edges bearing, max (mrad) | state age (ms) | '
-        'estimate status | first lift-off (s) |\n|---|---|---|---|---|---|---|---|---|')
+        'on an edge the truth bears on (s) | estimate status | first lift-off (s) |\n'
+        '|---|---|---|---|---|---|---|---|---|---|')
 
 
 def _degraded_row(r: CaseResult) -> str:
@@ -171,11 +185,13 @@ def _live_lines(live: list) -> list[str]:  # noqa: ANN001
                 'the effect is smaller, and which difference of the live run matters (the '
                 'simulator applies a command 5-15 ms after its stamp; its ticks and the '
                 'deliveries jitter under load) is not pinned down yet. After a lift-off the '
-                'estimate can stay on one edge for seconds '
-                'once the real edge is down (apparently the slope took up the landing): the '
-                'monitor then says TIPPING longer than the machine tips - on the safe side, but '
-                'wrong. Both are the next estimator work (a slope told only at rest, a model '
-                'for the landing impact).']
+                'estimate could stay on one edge for seconds once the real edge was down (the '
+                'slope took up the landing) and the monitor said TIPPING on a machine that '
+                'stood; a model left on an edge of a machine standing still is now settled '
+                'anew (`monitor/rest_relock.py`; the column "on an edge the truth bears on" '
+                'above). What remains is the time while the base still rings after the '
+                'landing, and the abrupt start: the next estimator work (a model for the '
+                'landing impact).']
     return out
 
 
@@ -199,8 +215,10 @@ def write_markdown(path: Path, res: dict[str, list[CaseResult]], figures: list[s
         'Errors are estimate - truth over the instants with an estimate and before the first '
         'lift-off (after it the truth leaves the model\'s validity); the payload error is at '
         '5 s and at the last estimate; "state age" is how old the newest fused sample is; the '
-        'status shares are those of `tipover/state_estimate`. Pitch is REP 103 (positive '
-        'nose down), relative to the ground.',
+        'status shares are those of `tipover/state_estimate`; "on an edge the truth bears on" '
+        'is how long the estimate holds an edge unloaded (< 1 % of the load) while the '
+        'truth\'s carries 3 % or more (the monitor then says TIPPING on a machine that '
+        'stands). Pitch is REP 103 (positive nose down), relative to the ground.',
         '',
         '## Scenarios, perfect and realistic sensors (nominal plant)',
         '',
