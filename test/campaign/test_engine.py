@@ -130,3 +130,35 @@ def test_a_trial_the_plant_refuses_is_listed_by_id_and_the_others_run(tmp_path):
     assert 'friction' in info.errors[0]
     s = write_outputs(tmp_path, spec, res, info, planned=2, report=False)
     assert s['trials_failed'] == 1 and s['partial'] is False and s['trials'] == 1
+
+
+def test_sigterm_keeps_finished_trials_and_marks_the_summary_partial(tmp_path):
+    """``kill`` (or a batch system's time-out) stops a campaign as Ctrl-C does: a job started
+    in the background from a script ignores SIGINT, so SIGTERM is how it is stopped."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / 'out'
+    p = subprocess.Popen([sys.executable, '-m', 'tipover_monitor.campaign.cli', 'quick',
+                          '--workers', '0', '--limit', '6', '--no-report', '-o', str(out)],
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        assert p.stdout is not None
+        seen = ''
+        t_end = time.monotonic() + 240.0
+        while 'trials [' not in seen and time.monotonic() < t_end and p.poll() is None:
+            seen += p.stdout.readline()         # the progress line: a trial has finished
+        assert 'trials [' in seen, seen
+        os.kill(p.pid, signal.SIGTERM)
+        rest, _ = p.communicate(timeout=120)
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
+    assert p.returncode == 130, seen + rest
+    assert 'interrupted: keeping the' in rest
+    s = json.loads((out / 'summary.json').read_text())
+    assert s['partial'] is True and 1 <= s['trials'] < 6 and s['trials_planned'] == 6

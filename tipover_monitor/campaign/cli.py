@@ -6,8 +6,11 @@ monitor (ROS-free) and write its summary, per-trial table and report. See
 from __future__ import annotations
 
 import argparse
+from collections.abc import Iterator
+from contextlib import contextmanager
 import os
 from pathlib import Path
+import signal
 import sys
 from typing import Any
 
@@ -18,8 +21,8 @@ def _parser() -> argparse.ArgumentParser:
         description='Closed-loop robustness campaign of the tip-over monitor: every trial is a '
         'scenario (file or generated) x a plant draw x a sensor seed x limiter on/off, run '
         'through the monitor cycle code on the simulated plant with its sensor models. '
-        'Writes OUT_DIR/summary.json, trials.csv, timelines.npz and report.png. Ctrl-C keeps '
-        'the finished trials and writes a summary marked "partial".')
+        'Writes OUT_DIR/summary.json, trials.csv, timelines.npz and report.png. Ctrl-C or '
+        'SIGTERM keeps the finished trials and writes a summary marked "partial" (exit 130).')
     p.add_argument('campaign', help='campaign file (config/campaigns/NAME.yaml, or a built-in '
                    'name: quick, standard, stress)')
     p.add_argument('-o', '--out', required=True, type=Path, help='output directory')
@@ -42,6 +45,25 @@ def _parser() -> argparse.ArgumentParser:
                    'trials.csv and timelines.npz already in OUT_DIR (e.g. after changing the '
                    'figures, or of a run stopped by Ctrl-C)')
     return p
+
+
+@contextmanager
+def _term_as_interrupt() -> Iterator[None]:
+    """SIGTERM (``kill``, a batch system, a CI time-out; a job started in the background from
+    a script ignores SIGINT) stops the run as Ctrl-C does: the finished trials are kept and
+    the summary is marked partial. The previous handler is restored after."""
+    def stop(signum: int, frame: Any) -> None:
+        raise KeyboardInterrupt
+
+    try:
+        old = signal.signal(signal.SIGTERM, stop)
+    except ValueError:                  # not the main thread: leave SIGTERM as it is
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, old)
 
 
 def _print_summary(s: dict[str, Any]) -> None:
@@ -130,8 +152,9 @@ def main(argv: list[str] | None = None) -> int:
         counts['missed'] += res.row['missed']
         bar.update(done, f'lift-offs {counts["lift"]}, missed {counts["missed"]}')
 
-    results, info = run_trials(trials, workers=workers, scheduler=args.scheduler or None,
-                               on_result=on_result)
+    with _term_as_interrupt():
+        results, info = run_trials(trials, workers=workers, scheduler=args.scheduler or None,
+                                   on_result=on_result)
     if info.interrupted:
         print(f'\ninterrupted: keeping the {len(results)} finished trials', flush=True)
     summary = write_outputs(args.out, spec, results, info, planned=len(trials),
