@@ -95,3 +95,30 @@ def test_another_plant_keeps_the_scenarios_and_seeds():
         with_overrides(spec, plant='no_such_plant')
     with pytest.raises(CampaignError, match='--limiter'):
         with_overrides(spec, limiter='sometimes')
+
+
+def test_every_start_stands_on_its_own_plant_draw():
+    """A start pose the trial's truth plant cannot hold at rest (a slope steeper than the drawn
+    friction holds; an overload at or near the static tipping load) is drawn again: before,
+    34 of the standard campaign's first 600 trials were refused by the plant and 12 stress
+    trials lifted an edge while the plant settled, before the profile started."""
+    from tipover_monitor.campaign.generate import MIN_START_MARGIN, start_stands
+
+    for name in ('standard', 'stress'):
+        spec = load_campaign(name)
+        trials = [make_trial(spec, i) for i in range(0, min(spec.n_trials, 400), 2)]
+        redrawn = [t for t in trials if t.redraws]
+        assert redrawn, f'{name}: no start was drawn again'
+        for t in redrawn + trials[:10]:
+            assert start_stands(t.plant, t.seed, t.payload, t.friction, t.slope, t.q4, t.q5), t.id
+    assert 0.0 < MIN_START_MARGIN < 0.25
+
+
+def test_a_start_that_cannot_stand_is_named_by_the_check():
+    """The check itself: 9 t held far out tips the 215B statically; a steep slope on the seed's
+    friction slides it; the seed's pick-and-place start stands."""
+    from tipover_monitor.campaign.generate import start_stands
+
+    assert start_stands('nominal', 1, 5000.0, None, 0.0, 0.9, -2.4)
+    assert not start_stands('nominal', 1, 9000.0, None, 0.0, 0.31, -1.06)
+    assert not start_stands('nominal', 1, 5000.0, None, 0.2, 0.9, -2.4)

@@ -11,6 +11,17 @@ A generated scenario (the operator's valve profile, :class:`ValveProfile` knots)
 after a gap, each a ramp in, a hold at levels drawn from the ranges and a ramp out, the ramp
 out 0.05 s when the segment is an *abrupt stop*; a *reversal* follows a segment at once by its
 reverse (both commands negated within 0.1 s: the full-speed reversal of the stress cases).
+
+A trial starts with the machine at rest: the start pose must stand on the trial's own truth
+plant (its plant draw, payload, slope) with both edges loaded, a load-transfer margin of at
+least ``MIN_START_MARGIN``, and the drawn ground friction holding it on the slope (on the
+campaign's own plant draw also when ``--plant`` runs the scenarios on another plant, so that a
+model-form study compares the same scenarios). Where the
+first draw does not (a slope steeper than the drawn friction holds; an overload that tips the
+machine statically, or one so near it that the edge lifts while the plant settles), the start
+is drawn again from the trial's generator - the slope for a scenario file, the pose, payload
+and slope for a generated one - up to ``MAX_REDRAWS`` times (``redraws`` counts them). A trial
+whose first draw stands is unchanged by this rule (the profile is drawn before any redraw).
 """
 
 from __future__ import annotations
@@ -25,6 +36,8 @@ from tipover_monitor.campaign.spec import CampaignSpec, Range
 ABRUPT_RAMP = 0.05    # s, an abrupt stop
 REVERSAL_TIME = 0.1   # s, from a command to its reverse
 START = 0.5           # s, before the first segment
+MIN_START_MARGIN = 0.05   # load-transfer margin of the start pose at rest on the truth plant
+MAX_REDRAWS = 50
 
 
 @dataclass(frozen=True)
@@ -50,6 +63,7 @@ class Trial:
     limiter: bool
     abrupt_stop: bool = False
     reversal: bool = False
+    redraws: int = 0             # start draws refused before this one (module docstring)
 
     def scenario(self) -> object:
         """The :class:`~tipover_monitor.model.scenario.Scenario` the harness plays."""
@@ -94,6 +108,28 @@ def _plant_sets_slope(name: str) -> bool:
     from tipover_monitor.plant.perturbation import load_plant_spec
 
     return load_plant_spec(name).slope != 0.0
+
+
+def start_stands(plant: str, seed: int, payload: float, friction: str | None, slope: float,
+                 q4: float, q5: float) -> bool:
+    """The start pose stands at rest on the trial's truth plant, built as the plant builds it
+    (``plant.build``): both edges loaded with a margin of at least ``MIN_START_MARGIN``, the
+    friction holding it on the slope."""
+    from tipover_monitor.model.equilibrium import rest_state
+    from tipover_monitor.model.ground import FN_F, FN_R, N_GA, ground_forces, load_margin
+    from tipover_monitor.plant.build import plant_rng
+    from tipover_monitor.plant.perturbation import load_plant_spec
+    from tipover_monitor.plant.truth_machine import truth_machine
+
+    m = truth_machine(load_plant_spec(plant), machine_file=None, payload=float(payload),
+                      friction=friction or 'nominal', slope=slope, rng=plant_rng(seed))
+    try:
+        x = rest_state(m, q4, q5)
+    except ValueError:
+        return False
+    fn = np.empty(N_GA)
+    ground_forces(x[0:5], x[5:10], x[10], x[11], m.P, fn)
+    return bool(load_margin(fn[FN_R], fn[FN_F]) >= MIN_START_MARGIN)
 
 
 def _generated_profile(rng: np.random.Generator, spec: CampaignSpec
@@ -141,7 +177,10 @@ def make_trial(spec: CampaignSpec, index: int) -> Trial:
     rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence(
         entropy=spec.seed, spawn_key=(k,))))
     g = spec.generator
-    plant = spec.plants[int(rng.integers(len(spec.plants)))]
+    i_plant = int(rng.integers(len(spec.plants)))
+    plant = spec.plants[i_plant]
+    starts = spec.start_plants or spec.plants      # where the start must stand
+    on = starts[min(i_plant, len(starts) - 1)]
     seed = int(rng.integers(0, 2 ** 31 - 1))
     slope = 0.0 if _plant_sets_slope(plant) else round(_u(rng, g.slope), 4)
     files = [s.file for s in spec.scenarios for _ in range(s.repeat)]
@@ -151,8 +190,13 @@ def make_trial(spec: CampaignSpec, index: int) -> Trial:
     if k < len(files):
         s = load_scenario(files[k])
         prof = s.profile
-        return Trial(name=s.name, source=s.source, q4=s.q4, q5=s.q5,
-                     payload=float(s.payload if s.payload is not None else 5000.0),
+        pay = float(s.payload if s.payload is not None else 5000.0)
+        redraws = 0
+        while (slope != 0.0 and redraws < MAX_REDRAWS
+               and not start_stands(on, seed, pay, s.friction, slope, s.q4, s.q5)):
+            slope, redraws = round(_u(rng, g.slope), 4), redraws + 1
+        common.update(slope=slope, redraws=redraws)
+        return Trial(name=s.name, source=s.source, q4=s.q4, q5=s.q5, payload=pay,
                      friction=s.friction, times=tuple(map(float, prof.times)),
                      boom=tuple(map(float, prof.values[:, 0])),
                      stick=tuple(map(float, prof.values[:, 1])), duration=s.duration,
@@ -160,6 +204,15 @@ def make_trial(spec: CampaignSpec, index: int) -> Trial:
     q4, q5 = round(_u(rng, g.q4), 4), round(_u(rng, g.q5), 4)
     payload = round(_u(rng, g.payload), 1)
     knots, abrupt, reversal = _generated_profile(rng, spec)
+    redraws = 0
+    while (redraws < MAX_REDRAWS
+           and not start_stands(on, seed, payload, None, slope, q4, q5)):
+        redraws += 1
+        if not _plant_sets_slope(plant):
+            slope = round(_u(rng, g.slope), 4)
+        q4, q5 = round(_u(rng, g.q4), 4), round(_u(rng, g.q5), 4)
+        payload = round(_u(rng, g.payload), 1)
+    common.update(slope=slope, redraws=redraws)
     times, boom, stick = (tuple(float(k[j]) for k in knots) for j in range(3))
     return Trial(name=f'gen-{k - len(files):05d}', source='generated', q4=q4, q5=q5,
                  payload=payload, friction=None, times=times, boom=boom, stick=stick,

@@ -81,6 +81,9 @@ class CampaignSpec:
     scenarios: tuple[ScenarioFile, ...]
     generator: Generator
     source: str
+    # the plants the start poses are checked on (generate.start_stands): the campaign's own,
+    # kept when --plant runs its scenarios on another one (empty: ``plants``)
+    start_plants: tuple[str, ...] = ()
 
     @property
     def n_scenarios(self) -> int:
@@ -251,7 +254,8 @@ def with_overrides(spec: CampaignSpec, *, plant: str = '', limiter: str = '') ->
             raise CampaignError(f'{where}: --limiter {limiter!r}: expected off, on or both')
         spec = replace(spec, limiter=LIMITER_CHOICES[limiter])
     if plant:
-        spec = replace(spec, plants=(plant,), name=f'{spec.name}+{Path(plant).stem}')
+        spec = replace(spec, plants=(plant,), name=f'{spec.name}+{Path(plant).stem}',
+                       start_plants=spec.start_plants or spec.plants)
         _check_names(spec, where)
     return spec
 

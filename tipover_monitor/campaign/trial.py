@@ -106,6 +106,7 @@ def run_trial(trial: Trial) -> TrialResult:
         'limiter': trial.limiter, 'plant': trial.plant, 'seed': trial.seed,
         'q4': trial.q4, 'q5': trial.q5, 'payload_kg': trial.payload, 'slope_rad': trial.slope,
         'abrupt_stop': trial.abrupt_stop, 'reversal': trial.reversal,
+        'start_redraws': trial.redraws,
         'class': 'lift_off' if is_lift else ('near_limit' if near else 'clear'),
         'sim_s': _num(float(r.t[-1] - r.t[0]), 3), 'operation_s': _num(float(r.t[-1] - t0), 3),
         'wall_s': _num(wall, 3), 'cycles': int(r.compute_s.size),
