@@ -71,7 +71,24 @@ def test_each_plant_file_changes_exactly_what_it_says(name):
         assert m.params.friction == low
         expect |= {'friction.mu_s[0]', 'friction.mu_c[0]'}
     assert set(diff) == expect, (name, diff)
-    assert spec.description and (spec.changes or spec.friction or name == 'nominal')
+    assert m.params.ground_model == (spec.ground_model or NOMINAL.ground_model)
+    assert spec.description and (spec.changes or spec.friction or spec.ground_model
+                                 or name == 'nominal')
+
+
+def test_the_ground_model_plant_runs_eq17_under_the_same_machine():
+    """``ground_eq17``: the only difference is the form of the ground forces, and it moves
+    the pick-and-place lift (docs/model.md: 29.6 mm with eq. 17 against 30.5 mm)."""
+    m = truth_machine(load_plant_spec('ground_eq17'), payload=5000.0)
+    assert m.params.ground_model == 'eq17' and NOMINAL.ground_model == 'virtual_work'
+    s = load_scenario('pick_and_place')
+    lifts = {}
+    for name, mach in (('eq17', m), ('virtual_work', Machine(NOMINAL))):
+        r = simulate(mach, rest_state(mach, s.q4, s.q5), s.profile, 8.0, dt=2e-3)
+        lifts[name] = float(r.edge_heights[:, 0].max()) - mach.params.kinematics.x0
+    print({k: f'{1e3 * v:.1f} mm' for k, v in lifts.items()})
+    assert lifts['eq17'] != pytest.approx(lifts['virtual_work'], abs=1e-4)
+    assert lifts['eq17'] == pytest.approx(lifts['virtual_work'], rel=0.15)
 
 
 def test_nominal_is_the_monitors_machine():
@@ -160,6 +177,7 @@ BASE = {'schema': 'tipover_monitor/plant/1', 'name': 'x', 'description': 'a test
     ({'slope': {'value': 0.1, 'unit': 'deg', 'assumed': 'x'}}, "slope.unit: 'deg'"),
     ({'slope': {'value': 0.1, 'unit': 'rad'}}, 'needs a source'),
     ({'schema': 'other'}, 'schema'),
+    ({'ground_model': 'eq18'}, r"ground_model: 'eq18': expected one of virtual_work"),
     ({'colour': 'red'}, 'colour: unknown key'),
 ])
 def test_invalid_plant_files_are_named(tmp_path, extra, words):

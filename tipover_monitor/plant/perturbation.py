@@ -15,6 +15,7 @@ File format (``schema: tipover_monitor/plant/1``)::
     machine: other_machine.yaml        # optional: a truth machine file (relative to this file)
     friction: low                      # optional: a friction set of the machine file
     slope: {value: 0.0873, unit: rad, source|assumed: ...}      # optional, + = front uphill
+    ground_model: eq17                 # optional: the ground forces' form (GROUND_MODELS)
     changes:                           # optional: dotted MachineParams path -> one operation
       suspension.k_rear: {scale: 1.5, why: ...}    # set: value | scale: factor | add: offset
     random:                            # optional: drawn per run by perturb()
@@ -79,6 +80,7 @@ class PlantSpec:
     changes: tuple[Change, ...] = ()
     random: tuple[Draw, ...] = ()
     source: str = '<built-in>'
+    ground_model: str | None = None      # the machine file's when None
 
 
 def _leaf_field(path: str) -> tuple[Any, Any]:
@@ -260,7 +262,7 @@ def load_plant_spec(name_or_path: str | Path) -> PlantSpec:
     path = F.resolve(F.PLANTS, str(name_or_path))
     r = F.Reader(path)
     doc = r.mapping(F.read_yaml(path), '', {'schema', 'name', 'description'},
-                    {'machine', 'friction', 'slope', 'changes', 'random'})
+                    {'machine', 'friction', 'slope', 'changes', 'random', 'ground_model'})
     if doc['schema'] != SCHEMA:
         raise r.fail('schema', f'{doc["schema"]!r}, expected {SCHEMA!r}')
     machine = None
@@ -268,6 +270,14 @@ def load_plant_spec(name_or_path: str | Path) -> PlantSpec:
         machine = Path(r.text(doc['machine'], 'machine'))
         machine = machine if machine.is_absolute() else path.parent / machine
     friction = r.text(doc['friction'], 'friction') if doc.get('friction') is not None else None
+    ground_model = None
+    if doc.get('ground_model') is not None:
+        from tipover_monitor.model.params import GROUND_MODELS
+
+        ground_model = r.text(doc['ground_model'], 'ground_model')
+        if ground_model not in GROUND_MODELS:
+            raise r.fail('ground_model', f'{ground_model!r}: expected one of '
+                         f'{", ".join(GROUND_MODELS)}')
     slope = 0.0
     if 'slope' in doc:
         node = r.mapping(doc['slope'], 'slope', {'value', 'unit'}, {'source', 'assumed'})
@@ -315,5 +325,6 @@ def load_plant_spec(name_or_path: str | Path) -> PlantSpec:
                 raise r.fail(f'{key}.hi', 'needs as many values as lo, each >= lo')
         draws.append(Draw(p, dist, a, b[0] if b else 0.0, _why(r, node, key), tuple(also)))
     spec = PlantSpec(r.text(doc['name'], 'name'), r.text(doc['description'], 'description'),
-                     machine, friction, slope, tuple(changes), tuple(draws), str(path))
+                     machine, friction, slope, tuple(changes), tuple(draws), str(path),
+                     ground_model)
     return spec

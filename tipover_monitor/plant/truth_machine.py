@@ -57,7 +57,7 @@ def truth_machine(spec: PlantSpec, *, machine_file: str | Path | None = None,
 
     try:
         base = load_machine(spec.machine or machine_file or None, payload=payload,
-                            friction=spec.friction or friction)
+                            friction=spec.friction or friction, ground_model=spec.ground_model)
     except (MachineFileError, KeyError, ValueError) as exc:
         raise F.ConfigFileError(f'{spec.source}: machine: {exc}') from exc
     params = perturb(base.params, spec, rng if rng is not None else np.random.default_rng(0))
