@@ -162,3 +162,39 @@ def test_sigterm_keeps_finished_trials_and_marks_the_summary_partial(tmp_path):
     assert 'interrupted: keeping the' in rest
     s = json.loads((out / 'summary.json').read_text())
     assert s['partial'] is True and 1 <= s['trials'] < 6 and s['trials_planned'] == 6
+
+
+def test_the_results_page_is_written_from_the_run_directories(quick, tmp_path, capsys):
+    """docs/campaign_results.md's generator: every figure from summary.json / trials.csv; a
+    model-form pairing of a run with itself shifts nothing; a missing directory is named."""
+    from tipover_monitor.campaign.results import main as results_main
+
+    spec = load_campaign('quick')
+    local, info0 = quick
+    s = write_outputs(tmp_path / 'q', spec, local, info0, planned=len(local), report=False)
+    page = tmp_path / 'results.md'
+    assert results_main(['-o', str(page), '--campaign', f'quick={tmp_path / "q"}',
+                         '--model-form', f'a={tmp_path / "q"}',
+                         '--model-form', f'b={tmp_path / "q"}']) == 0
+    text = page.read_text()
+    assert f'**{s["detected"]} of {s["lift_off_trials"]}**' in text
+    assert f'{s["lead_time_s"]["p50"]:.2f}' in text
+    assert '| `warning_margin` |' in text
+    b = next(ln for ln in text.splitlines() if ln.startswith('| b |'))
+    assert '+0.000 / 0.000' in b and b.endswith('| none |')
+    assert results_main(['-o', str(page), '--campaign', f'x={tmp_path / "nothing"}']) == 2
+    assert 'nothing' in capsys.readouterr().err
+
+
+def test_the_one_command_says_what_it_runs():
+    import subprocess
+
+    root = Path(__file__).resolve().parents[2]
+    r = subprocess.run([str(root / 'scripts' / 'campaigns'), '--help'], capture_output=True,
+                       text=True, timeout=30)
+    assert r.returncode == 0 and 'docs/campaign_results.md' in r.stdout
+    for what in ('quick', 'standard', 'stress', 'ground_eq17', '--page-only'):
+        assert what in r.stdout
+    bad = subprocess.run([str(root / 'scripts' / 'campaigns'), '--fast'], capture_output=True,
+                         text=True, timeout=30)
+    assert bad.returncode == 2 and "'--fast'" in bad.stderr
