@@ -115,6 +115,11 @@ def threshold_section(s: dict[str, Any]) -> list[str]:
     return out
 
 
+def _lift(row: dict[str, Any]) -> float:
+    """The larger edge lift of a trial, mm."""
+    return float(max(row['max_rear_lift_mm'], row['max_front_lift_mm']))
+
+
 def _by_scenario(r: Run) -> dict[str, dict[str, Any]]:
     return {row['scenario']: row for row in r.rows if not row['limiter']}
 
@@ -123,19 +128,21 @@ def model_form_section(runs: list[Run]) -> list[str]:
     """Per plant: the campaign figures; against the first: the paired shifts."""
     out = ['| plant | lift-offs | detected | missed (missable) | lead p5 / p50 / p95 s | '
            'median max lift mm | overturned | false alarms /h (true margin) | first lift-off '
-           'shift median / max abs s | lead shift median s | lift on one side only |',
-           '|---|---|---|---|---|---|---|---|---|---|---|']
+           'shift median / max abs s | lead shift median s | max lift change median / p95 abs '
+           '% | lift on one side only |',
+           '|---|---|---|---|---|---|---|---|---|---|---|---|']
     ref = _by_scenario(runs[0])
     for r in runs:
         s = r.summary
-        lifts = [max(row['max_rear_lift_mm'], row['max_front_lift_mm'])
-                 for row in r.rows if row['class'] == 'lift_off']
+        lifts = [_lift(row) for row in r.rows if row['class'] == 'lift_off']
         mine = _by_scenario(r)
         both = [k for k in ref if k in mine and ref[k]['first_lift_s'] is not None
                 and mine[k]['first_lift_s'] is not None]
         d_lift = [mine[k]['first_lift_s'] - ref[k]['first_lift_s'] for k in both]
         d_lead = [mine[k]['lead_s'] - ref[k]['lead_s'] for k in both
                   if mine[k]['lead_s'] is not None and ref[k]['lead_s'] is not None]
+        d_max = [100.0 * (_lift(mine[k]) - _lift(ref[k])) / _lift(ref[k]) for k in both
+                 if _lift(ref[k]) > 1.0]
         one = sorted(k for k in ref if k in mine and (ref[k]['first_lift_s'] is None)
                      != (mine[k]['first_lift_s'] is None))
         fa = s['false_alarms']
@@ -143,12 +150,15 @@ def model_form_section(runs: list[Run]) -> list[str]:
                  f'{_n(float(np.median(d_lift)) if d_lift else math.nan, "+.3f")} / '
                  f'{_n(max(map(abs, d_lift)) if d_lift else math.nan, ".3f")}')
         lead = '-' if r is runs[0] or not d_lead else _n(float(np.median(d_lead)), '+.3f')
+        dmax = '-' if r is runs[0] or not d_max else (
+            f'{_n(float(np.median(d_max)), "+.1f")} / '
+            f'{_n(float(np.percentile(np.abs(d_max), 95)), ".1f")}')
         out.append(
             f'| {r.label} | {s["lift_off_trials"]} | {s["detected"]} | {s["missed"]} '
             f'({s["missable"]}) | {_pct(s["lead_time_s"])} | '
             f'{_n(float(np.median(lifts)) if lifts else math.nan, ".1f")} | {s["overturned"]} | '
             f'{_n(fa["per_hour"], ".0f")} ({_n(fa["per_hour_margin"], ".0f")}) | {shift} | '
-            f'{lead} | {"-" if r is runs[0] else (", ".join(one) or "none")} |')
+            f'{lead} | {dmax} | {"-" if r is runs[0] else (", ".join(one) or "none")} |')
     return out + ['']
 
 
