@@ -142,7 +142,7 @@ def model_form_section(runs: list[Run]) -> list[str]:
         d_lead = [mine[k]['lead_s'] - ref[k]['lead_s'] for k in both
                   if mine[k]['lead_s'] is not None and ref[k]['lead_s'] is not None]
         d_max = [100.0 * (_lift(mine[k]) - _lift(ref[k])) / _lift(ref[k]) for k in both
-                 if _lift(ref[k]) > 1.0]
+                 if _lift(ref[k]) > 1.0 and not (ref[k]['overturned'] or mine[k]['overturned'])]
         one = sorted(k for k in ref if k in mine and (ref[k]['first_lift_s'] is None)
                      != (mine[k]['first_lift_s'] is None))
         fa = s['false_alarms']
@@ -177,7 +177,9 @@ def write_page(path: Path, campaigns: list[Run], model_form: list[Run], rev: str
                   f'Reference: `{model_form[0].label}`; each row is '
                   f'`tipover_campaign {model_form[0].summary["campaign"].split("+")[0]} --plant '
                   f'PLANT --limiter off --limit {model_form[0].summary["trials"]}`. Shifts are '
-                  'the plant minus the reference, over the scenarios that lift on both.', '']
+                  'the plant minus the reference, over the scenarios that lift on both (the '
+                  'largest lift: those that lift more than 1 mm and overturn on neither; an '
+                  'overturn ends the run, its lift is where it stopped).', '']
         lines += model_form_section(model_form)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text('\n'.join(lines) + '\n', encoding='utf-8')
