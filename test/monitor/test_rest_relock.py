@@ -23,12 +23,20 @@ CFG = EstimatorConfig(streams=('joints', 'imu', 'hydraulics'), imu_position=(0.0
 FAR_OUT = (0.3128, -1.06)     # the pick-and-place end pose: 5000 kg held far out, margin ~0.08
 
 
-def _watch(n: float, rate=0.0, fx=-0.1, fz=G, arm=(0.0, 0.0), on_edge=True, dt=0.005):
+def _noise(k: int) -> float:
+    """A deterministic sensor noise of ~1e-3 m/s^2 (a sensor at rest is never exactly
+    constant; a window of identical readings is a frozen sensor, which never re-locks)."""
+    return 1e-3 * math.sin(1.7 * k) * math.cos(0.37 * k)
+
+
+def _watch(n: float, rate=0.0, fx=-0.1, fz=G, arm=(0.0, 0.0), on_edge=True, dt=0.005,
+           noise=True):
     w = RestWatch()
     got = []
     for k in range(int(round(n / dt))):
         r = rate(k * dt) if callable(rate) else rate
-        got.append(w.observe(k * dt, r, fx, fz, arm, on_edge))
+        e = _noise(k) if noise else 0.0
+        got.append(w.observe(k * dt, r, fx + e, fz - e, arm, on_edge))
     return w, got
 
 
@@ -36,7 +44,14 @@ def test_a_still_base_on_an_edge_is_reported_after_one_window():
     _, got = _watch(REST_WINDOW + 0.05)
     first = next(i for i, g in enumerate(got) if g is not None)
     assert first * 0.005 == pytest.approx(REST_WINDOW, abs=0.02)
-    assert got[first] == pytest.approx((-0.1, G))
+    assert got[first] == pytest.approx((-0.1, G), abs=2e-4)
+
+
+def test_a_frozen_imu_is_not_rest():
+    """Identical readings, sample after sample, are a frozen or latched sensor: a machine that
+    may be tipping must not be settled on its word."""
+    _, got = _watch(3.0, noise=False)
+    assert all(g is None for g in got)
 
 
 @pytest.mark.parametrize('kw', [
@@ -59,7 +74,7 @@ def test_a_ringing_skid_is_not_rest():
     for k in range(600):
         t = k * 0.005
         a = 0.2 * math.exp(-t / 0.3) * math.sin(2 * math.pi * 0.8 * t)
-        out.append((t, w.observe(t, 0.0, -0.1 + a, G, (0.0, 0.0), True)))
+        out.append((t, w.observe(t, 0.0, -0.1 + a + _noise(k), G, (0.0, 0.0), True)))
     got = [(t, g) for t, g in out if g is not None]
     assert got and got[0][0] > 1.0
     assert all(abs(g[0] + 0.1) < 0.01 for _, g in got)
@@ -108,10 +123,11 @@ def _stuck_estimator(machine, truth):
     return est
 
 
-def _samples(x, t, rate=0.0):
+def _samples(x, t, rate=0.0, frozen=False):
     tilt = float(x[2])
+    e = 0.0 if frozen else _noise(int(round(t * 100)))
     return [JointSample(t, (float(x[3]), float(x[4])), (0.0, 0.0)),
-            ImuSample(t, (0.0, rate, 0.0), (G * math.sin(tilt), 0.0, G * math.cos(tilt)),
+            ImuSample(t, (0.0, rate, 0.0), (G * math.sin(tilt) + e, 0.0, G * math.cos(tilt) - e),
                       (0.0, math.sin(-tilt / 2), 0.0, math.cos(-tilt / 2))),
             HydraulicSample(t, tuple(float(v) for v in x[14:18]))]  # type: ignore[arg-type]
 
@@ -147,6 +163,18 @@ def test_a_model_left_on_an_edge_of_a_still_machine_is_settled_again(machine):
     assert max(stuck) < t0 + REST_WINDOW + 0.3
     assert margins[-1][1] == pytest.approx(m_true, abs=0.02)
     assert abs(est.slope) < 5e-4
+
+
+def test_a_frozen_imu_never_settles_a_model_on_an_edge(machine):
+    from tipover_monitor.model.equilibrium import rest_state
+
+    truth = rest_state(machine, *FAR_OUT)
+    est = _stuck_estimator(machine, truth)
+    for k in range(150):
+        t = 0.2 + k * 0.01
+        for s in _samples(truth, t, frozen=True):
+            est.add(s, t + 0.001)
+    assert est.rest.n_relocks == 0
 
 
 def test_a_turning_base_is_left_to_the_filter(machine):

@@ -18,7 +18,8 @@ accelerometer's mean over each fifth of the window holds within ``REST_ACCEL`` o
 mean (a skid or heave oscillation still ringing after a landing would bias the gravity
 reading: seen with perfect sensors as a 3.7 mrad slope error before this check), the base is
 settled anew, as at start-up (``estimator_init.rest_base``): statically on its springs on the
-slope the mean gravity reading of the window implies. Where the measured pose cannot stand on
+slope the mean gravity reading of the window implies. A window of identical accelerometer
+readings is a frozen sensor, not rest: no re-lock. Where the measured pose cannot stand on
 both edges (the arm beyond the static tipping load) there is no such equilibrium and the
 estimate stands.
 """
@@ -75,10 +76,17 @@ class RestWatch:
         thetas = [r[1] for r in rows]
         mean = [sum(r[k] for r in rows) / n for k in range(2, 6)]
         if (max(thetas) - min(thetas) > self.angle or _ringing(rows, mean)
-                or max(abs(mean[2]), abs(mean[3])) >= REST_ARM_RATE):
+                or max(abs(mean[2]), abs(mean[3])) >= REST_ARM_RATE or _latched(rows)):
             return None                 # not still yet: the window slides on
         self.reset()
         return mean[0], mean[1]
+
+
+def _latched(rows: Sequence[tuple[float, ...]]) -> bool:
+    """Every sample of the window has the same specific force: no sensor at rest reads that
+    (its noise moves the last digits), a frozen or latched one does, and a frozen IMU must not
+    settle a machine that may be tipping."""
+    return all(r[2] == rows[0][2] and r[3] == rows[0][3] for r in rows)
 
 
 def _ringing(rows: Sequence[tuple[float, ...]], mean: list[float]) -> bool:
