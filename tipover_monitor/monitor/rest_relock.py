@@ -49,10 +49,19 @@ class RestWatch:
         self.n_relocks = 0
         self._theta = 0.0
         self._w: deque[tuple[float, float, float, float, float, float]] = deque()
+        # the gyro angle's extremes over the window (monotonic deques of (t, theta)) and the
+        # arm rates' sums: the checks that fail sample after sample cost O(1), not a pass
+        # over the window (18-27 us per IMU sample before, while the model is on an edge)
+        self._lo: deque[tuple[float, float]] = deque()
+        self._hi: deque[tuple[float, float]] = deque()
+        self._arm = [0.0, 0.0]
 
     def reset(self) -> None:
         self._theta = 0.0
         self._w.clear()
+        self._lo.clear()
+        self._hi.clear()
+        self._arm = [0.0, 0.0]
 
     def observe(self, t: float, rate: float, fx: float, fz: float, arm: tuple[float, float],
                 on_edge: bool) -> tuple[float, float] | None:
@@ -66,20 +75,40 @@ class RestWatch:
         w = self._w
         if w:
             self._theta += rate * (t - w[-1][0])
-        w.append((t, self._theta, fx, fz, arm[0], arm[1]))
-        while t - w[0][0] > self.window:
-            w.popleft()
+        self._push(t, fx, fz, arm)
         if t - w[0][0] < 0.98 * self.window:
             return None
-        rows = list(w)
-        n = len(rows)
-        thetas = [r[1] for r in rows]
-        mean = [sum(r[k] for r in rows) / n for k in range(2, 6)]
-        if (max(thetas) - min(thetas) > self.angle or _ringing(rows, mean)
-                or max(abs(mean[2]), abs(mean[3])) >= REST_ARM_RATE or _latched(rows)):
+        n = len(w)
+        if (self._hi[0][1] - self._lo[0][1] > self.angle
+                or max(abs(self._arm[0]), abs(self._arm[1])) / n >= REST_ARM_RATE):
             return None                 # not still yet: the window slides on
+        rows = list(w)
+        mean = [sum(r[k] for r in rows) / n for k in (2, 3)]
+        if _ringing(rows, mean) or _latched(rows):
+            return None
         self.reset()
         return mean[0], mean[1]
+
+    def _push(self, t: float, fx: float, fz: float, arm: tuple[float, float]) -> None:
+        """Append a sample and drop those older than the window, keeping the extremes and
+        sums."""
+        w, th = self._w, self._theta
+        w.append((t, th, fx, fz, arm[0], arm[1]))
+        self._arm[0] += arm[0]
+        self._arm[1] += arm[1]
+        while self._lo and self._lo[-1][1] >= th:
+            self._lo.pop()
+        self._lo.append((t, th))
+        while self._hi and self._hi[-1][1] <= th:
+            self._hi.pop()
+        self._hi.append((t, th))
+        while t - w[0][0] > self.window:
+            old = w.popleft()
+            self._arm[0] -= old[4]
+            self._arm[1] -= old[5]
+            for ext in (self._lo, self._hi):
+                if ext[0][0] <= old[0]:
+                    ext.popleft()
 
 
 def _latched(rows: Sequence[tuple[float, ...]]) -> bool:
