@@ -80,6 +80,11 @@ def _value(key: str, text: str) -> Any:
     return int(f) if f.is_integer() and '.' not in text and 'e' not in text else f
 
 
+def typed_rows(path: Path) -> list[dict[str, Any]]:
+    """The rows of a ``trials.csv`` with their values typed as the trials wrote them."""
+    return [{k: _value(k, v) for k, v in text.items()} for text in read_rows(path)]
+
+
 def load_results(out: Path, spec: CampaignSpec) -> list[TrialResult]:
     """The trial results a campaign run left in ``out`` (``trials.csv`` + ``timelines.npz``),
     their trials re-made from the campaign file by index; ValueError naming the file if the
@@ -94,8 +99,7 @@ def load_results(out: Path, spec: CampaignSpec) -> list[TrialResult]:
     t_start, horizon = LoopTiming().lead_in, PredictorConfig().horizon
     results = []
     with np.load(npz_path) as z:
-        for text in read_rows(csv_path):
-            row = {k: _value(k, v) for k, v in text.items()}
+        for row in typed_rows(csv_path):
             trial = make_trial(spec, int(row['id']))
             if trial.name != row['scenario'] or trial.seed != row['seed']:
                 raise ValueError(f'{csv_path}: trial {row["id"]} is not trial {trial.id} of '

@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from tipover_monitor.campaign.outputs import _value, read_rows
+from tipover_monitor.campaign.outputs import typed_rows
 
 
 @dataclass(frozen=True)
@@ -40,8 +40,7 @@ def load_run(label: str, path: Path) -> Run:
     s, t = path / 'summary.json', path / 'trials.csv'
     if not s.is_file() or not t.is_file():
         raise ValueError(f'{label}={path}: no summary.json and trials.csv of a campaign run')
-    rows = [{k: _value(k, v) for k, v in r.items()} for r in read_rows(t)]
-    return Run(label, path, json.loads(s.read_text(encoding='utf-8')), rows)
+    return Run(label, path, json.loads(s.read_text(encoding='utf-8')), typed_rows(t))
 
 
 def _n(v: Any, fmt: str = '.2f') -> str:
