@@ -20,7 +20,7 @@ scenarios:
   - {file: stick_reversal_endstop, repeat: 4}
   - {file: aggressive, repeat: 4}
 generator:
-  initial: {q4: [-0.1, 1.0], q5: [-2.6, -1.4]}
+  initial: {q4: [-0.1, 0.93], q5: [-2.6, -1.4]}   # rad; the boom cylinder reaches its end stop at q4 = 0.94
   payload: [4000, 8000]
   slope: [-0.015, 0.015]
   segments: [1, 3]

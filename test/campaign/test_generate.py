@@ -122,3 +122,19 @@ def test_a_start_that_cannot_stand_is_named_by_the_check():
     assert start_stands('nominal', 1, 5000.0, None, 0.0, 0.9, -2.4)
     assert not start_stands('nominal', 1, 9000.0, None, 0.0, 0.31, -1.06)
     assert not start_stands('nominal', 1, 5000.0, None, 0.2, 0.9, -2.4)
+
+
+def test_a_start_beyond_an_end_stop_is_drawn_again():
+    """q4 0.97 rad puts the boom cylinder past its stroke (stop at ~0.94 rad): not a start
+    (before, 14 stress trials started there and lifted an edge in the plant's first tenths of
+    a second, before their profile); no stress start lies beyond either stop."""
+    from tipover_monitor.campaign.generate import start_stands
+    from tipover_monitor.model import load_machine
+    from tipover_monitor.model.load_chart import inside_stroke
+
+    assert start_stands('nominal', 1, 4000.0, None, 0.0, 0.93, -2.0)
+    assert not start_stands('nominal', 1, 4000.0, None, 0.0, 0.97, -2.0)
+    m = load_machine()
+    spec = load_campaign('stress')
+    for t in (make_trial(spec, i) for i in range(0, spec.n_trials, 3)):
+        assert inside_stroke(m, 3, t.q4) and inside_stroke(m, 4, t.q5), t.id

@@ -103,12 +103,50 @@ def test_limit_is_the_largest_admissible_command_by_independent_rollouts():
 
 def test_restoring_directions_stay_free():
     """Boom up + stick in from far out (the CoM moves back): nothing to cut; the other
-    directions (boom down, stick out) are the worsening ones and not moving: no entry."""
+    directions (boom down, stick out) are the worsening ones, not commanded: each limited to
+    its largest admissible start (a full stick-out; half a boom-down, reversing the boom),
+    checked by independent rollouts."""
     pred, x, u = state_of(str(SCENARIOS / 'retract_safe.yaml'), 1.5)
     assert u[0] > 0 and u[1] < 0
     assert LS.worsening(x, u, pred.machine.P, True) == [False, False]
     res = LS.search([pred], x, u, True, HOLD, CFG)
-    assert {(d.actuator, d.command) for d in res.limits} == {(0, 1.0), (1, -1.0)}
+    back = {(d.actuator, d.command) for d in res.limits if d.direction == np.sign(u[d.actuator])}
+    assert back == {(0, 1.0), (1, -1.0)}
+    starts = [d for d in res.limits if d.direction != np.sign(u[d.actuator])]
+    assert sorted(d.actuator for d in starts) == [0, 1]
+    assert next(d for d in starts if d.actuator == 1).command == 1.0
+    t_end = HOLD + 1.0 / res.brake_rate + CFG.settle_time + 0.1
+    for d in starts:
+        assert abs(d.command) in LS.REST_FRACTIONS
+        c = u.copy()
+        c[d.actuator] = d.command
+        m, tu = independent(pred, x, u, c, res.brake_rate, HOLD, t_end)
+        assert not math.isfinite(tu) and m >= CFG.safe_margin - 0.01
+
+
+def test_a_reversal_from_a_move_back_towards_the_edge_is_not_free():
+    """The aggressive extension's state at 0.9 s (5000 kg, rear edge near lifting) with the
+    arm moving back (boom up, stick in): boom down and stick out are not commanded, and are
+    limited to their largest admissible start from the move back (REST_FRACTIONS or 0),
+    checked by independent rollouts; a full reversal is not admissible. (Stress trial 00187
+    overturned with the limiter: a full-speed reversal from a move back passed, free.)"""
+    pred, x, u = state_of('aggressive', 0.9)
+    back_u = -0.5 * np.sign(u)
+    assert LS.worsening(x, back_u, pred.machine.P, True) == [False, False]
+    res = LS.search([pred], x, back_u, True, HOLD, CFG)
+    starts = {d.actuator: d for d in res.limits if d.direction == np.sign(u[d.actuator])}
+    assert set(starts) == {0, 1}
+    t_end = HOLD + 1.0 / res.brake_rate + CFG.settle_time + 0.1
+    for a, d in starts.items():
+        assert abs(d.command) in (0.0, *LS.REST_FRACTIONS) and abs(d.command) < 1.0
+        c = back_u.copy()
+        c[a] = np.sign(u[a])
+        m, tu = independent(pred, x, back_u, c, res.brake_rate, HOLD, t_end)
+        assert math.isfinite(tu) or m < CFG.safe_margin + 0.01       # full: not admissible
+        if d.command != 0.0:
+            c[a] = d.command
+            m, tu = independent(pred, x, back_u, c, res.brake_rate, HOLD, t_end)
+            assert not math.isfinite(tu) and m >= CFG.safe_margin - 0.01
 
 
 def test_abrupt_operator_stop_is_recognised_and_a_safe_braking_chosen():

@@ -4,6 +4,8 @@ the piston speed the pump flow gives, the spool lag, and the relief capping a st
 cylinder. Expectations from the circuit, not from the code: the meter-in chamber fills, the
 grapple goes where the operator asked, speed = flow / area."""
 
+import math
+
 import numpy as np
 import pytest
 
@@ -88,3 +90,24 @@ def test_relief_caps_a_stalled_cylinder(at_rest):
     p_head = r.pressures[-50:, 0]
     assert np.all(p_head < 1.02 * h.p_relief)
     assert np.all(p_head > 0.95 * h.p_relief)
+
+
+def test_rest_state_refuses_a_pose_beyond_an_end_stop():
+    """A pose with a cylinder past its stroke is no rest (the stop's spring throws the arm
+    back: 14 stress trials started at q4 0.97-1.0 rad and lifted an edge in the first tenths
+    of a second); the error names the joint. The boom's stop at ~0.94 rad, the stick's at
+    ~-2.68 rad, from the pin geometry written out here."""
+    m = load_machine()
+    hyd = m.params.hydraulics
+    for cyl, inside, outside in ((hyd.boom, 0.93, 0.96), (hyd.stick, -2.66, -2.70)):
+        def extension(theta, cyl=cyl):
+            c, s = math.cos(theta), math.sin(theta)
+            bx, by = cyl.pin_child
+            return math.hypot(c * bx - s * by - cyl.pin_parent[0],
+                              s * bx + c * by - cyl.pin_parent[1]) - cyl.closed_length
+        assert 0.0 <= extension(inside) <= cyl.stroke < extension(outside)
+    rest_state(m, 0.93, -2.66)
+    with pytest.raises(ValueError, match='boom q4 = 0.9600 rad .* beyond its end stop'):
+        rest_state(m, 0.96, -2.4)
+    with pytest.raises(ValueError, match='stick q5 = -2.7000 rad'):
+        rest_state(m, 0.5, -2.70)

@@ -241,3 +241,19 @@ def test_trajectory_interpolates_between_steps_and_holds_its_ends(rest):
     assert tr.x(8.25 * DT) == pytest.approx((x + 1.5).tolist())
     assert tr.qdd(7.5 * DT) == pytest.approx((aux[AUX_QDD:AUX_QDD + 5] + 1.0).tolist())
     assert tr.x(0.0) == x.tolist() and tr.x(1.0) == (x + 3.0).tolist()
+
+
+def test_a_start_pose_beyond_an_end_stop_is_refused_with_its_source(tmp_path):
+    """The simulator's start pose (parameters or a scenario file) with a cylinder past its
+    stroke: a clear error naming where the pose came from and the joint, not a plant that
+    starts by bouncing off its stop."""
+    from tipover_monitor.plant.build import build_simulation
+    from tipover_monitor.plant.config import SimulatorConfig
+
+    with pytest.raises(ValueError, match='initial_boom / initial_stick: boom q4 = 0.9900'):
+        build_simulation(SimulatorConfig(initial_boom=0.99, initial_stick=-2.0))
+    f = tmp_path / 'past_the_stop.yaml'
+    f.write_text('name: past_the_stop\ninitial: {q4: 0.5, q5: -2.75}\npayload: 3000.0\n'
+                 'duration: 2.0\nsegments:\n  - {t0: 0.5, t1: 1.8, boom: 0.2, stick: 0.0}\n')
+    with pytest.raises(ValueError, match=f'scenario {f}: stick q5 = -2.7500'):
+        build_simulation(SimulatorConfig(scenario=str(f)))

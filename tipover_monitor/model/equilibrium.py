@@ -151,9 +151,32 @@ def holding_pressures(machine: Machine, q: np.ndarray) -> np.ndarray:
     return np.array(out)
 
 
+def stroke_position(machine: Machine, joint: int, theta: float) -> tuple[float, float]:
+    """(y, stroke) m: piston position y = L(theta) - closed length of the cylinder of
+    ``joint`` (3 boom q4, 4 stick q5) at angle ``theta``; within the stroke 0 <= y <= stroke."""
+    if joint not in (3, 4):
+        raise ValueError(f'joint must be 3 (boom q4) or 4 (stick q5), got {joint}')
+    off, cyl = ((K.CYL_BOOM, machine.params.hydraulics.boom) if joint == 3 else
+                (K.CYL_STICK, machine.params.hydraulics.stick))
+    return cylinder_length(theta, machine.P, off)[0] - cyl.closed_length, cyl.stroke
+
+
+def check_in_stroke(machine: Machine, q4: float, q5: float) -> None:
+    """Raise ValueError naming the joint if the arm pose puts a cylinder beyond an end stop
+    (a start there is no rest: the stop's spring throws the arm back)."""
+    for joint, name, theta in ((3, 'boom q4', q4), (4, 'stick q5', q5)):
+        y, stroke = stroke_position(machine, joint, float(theta))
+        if not 0.0 <= y <= stroke:
+            past = y - stroke if y > stroke else -y
+            raise ValueError(f'{name} = {float(theta):.4f} rad puts its cylinder {1e3 * past:.0f}'
+                             f' mm beyond its end stop (stroke 0..{stroke:g} m)')
+
+
 def rest_state(machine: Machine, q4: float, q5: float, q1: float = 0.0) -> np.ndarray:
     """Full 18-state at rest: settled base, the bristles that hold it on the slope (zero on
-    level ground), centred spools, holding pressures."""
+    level ground), centred spools, holding pressures. Raises ValueError if the arm pose is
+    outside the cylinder strokes (:func:`check_in_stroke`)."""
+    check_in_stroke(machine, q4, q5)
     q = settle_base(machine, q4, q5, q1)
     x = np.zeros(N_X)
     x[0:N_Q] = q

@@ -29,7 +29,7 @@ import math
 import numpy as np
 
 from . import packing as K
-from .equilibrium import rest_state
+from .equilibrium import rest_state, stroke_position
 from .hydraulics import cylinder_length
 from .machine import Machine
 from .simulate import simulate
@@ -66,18 +66,9 @@ def level_pose(machine: Machine, q4: float, q5: float) -> np.ndarray:
 
 
 # -- arm geometry --------------------------------------------------------------------------
-def _stroke_position(machine: Machine, joint: int, theta: float) -> tuple[float, float]:
-    """(y, stroke): piston position y = L(theta) - closed length of the joint's cylinder."""
-    if joint not in (3, 4):
-        raise ValueError(f'joint must be 3 (boom q4) or 4 (stick q5), got {joint}')
-    off, cyl = ((K.CYL_BOOM, machine.params.hydraulics.boom) if joint == 3 else
-                (K.CYL_STICK, machine.params.hydraulics.stick))
-    return cylinder_length(theta, machine.P, off)[0] - cyl.closed_length, cyl.stroke
-
-
 def inside_stroke(machine: Machine, joint: int, theta: float) -> bool:
     """The cylinder of ``joint`` (3 boom, 4 stick) within its stroke at angle ``theta``."""
-    y, stroke = _stroke_position(machine, joint, theta)
+    y, stroke = stroke_position(machine, joint, theta)
     return 0.0 <= y <= stroke
 
 

@@ -32,9 +32,11 @@ speed, the move back in progress and the floor that is admissible (the floor if 
 (A fast move back is not harmless here: starting and stopping a full-speed stick-in or
 boom-up of a heavy load can lift the rear edge itself.)
 
-**At rest** each actuator is started alone in its worsening direction (full, half, a quarter,
-a tenth of full command; held, then braked) and its limit is the largest admissible start (0
-if none), so a limit does not spring open because the arm has stopped.
+**Starts towards the edge.** Each worsening direction that is not being commanded (the arm
+at rest, the actuator still, or moving back) is limited to the largest admissible start (full,
+half, a quarter, a tenth of full command from the command in force; held, then braked; 0 if
+none), so a limit does not spring open because the arm has stopped, and a reversal from a
+move back towards the edge is never free.
 
 **Search.** Along the ray of the worsening components of the applied command (the restoring
 ones held as they are), scaled from 0 to full stick: a grid in one compiled batch (every
@@ -274,9 +276,37 @@ def search(models: list[Any], x0: np.ndarray, u_now: np.ndarray, rear_at_risk: b
                 lim = 1.0 if k_best >= k_full - 1e-9 else min(1.0, abs(u_now[a]) * k_best)
                 d = 1 if u_now[a] > 0 else -1
                 res.limits.append(DirectionLimit(a, d, d * lim, best))
+    _worsening_starts(batch, res, u_now, limited, [not w for w in worse], back, hold,
+                      brake.rate)
     _restoring_limits(batch, res, u_now, limited, back, hold, brake.rate, cfg)
     res.n_rollouts = batch.count
     return res
+
+
+def _worsening_starts(batch: _Batch, res: SearchResult, u_now: np.ndarray, base: np.ndarray,
+                      which: list[bool], back: tuple[int, int], hold: float,
+                      rate: float) -> None:
+    """The worsening direction of each actuator in ``which`` (at rest, or moving back) is
+    limited to the largest admissible start (REST_FRACTIONS of full command; from ``base``,
+    the command in force, held, then braked at ``rate``), 0 if none: a reversal or a start
+    towards the edge is never free because the arm was moving the other way."""
+    cands, who = [], []
+    for a in (0, 1):
+        if which[a]:
+            for f in REST_FRACTIONS:
+                c = base.copy()
+                c[a] = -back[a] * f
+                cands.append(c)
+                who.append((a, f))
+    if not cands:
+        return
+    tested = batch.run(u_now, cands, hold, [rate] * len(cands))
+    for a in (0, 1):
+        mine = [(f, t) for (b, f), t in zip(who, tested, strict=True) if b == a]
+        if mine:
+            ok = [(f, t) for f, t in mine if t.admissible]
+            f, t = ok[0] if ok else (0.0, mine[-1][1])
+            res.limits.append(DirectionLimit(a, -back[a], -back[a] * f, t))
 
 
 def _from_rest(batch: _Batch, u_now: np.ndarray, back: tuple[int, int], hold: float,
@@ -285,20 +315,7 @@ def _from_rest(batch: _Batch, u_now: np.ndarray, back: tuple[int, int], hold: fl
     full command (held, then braked at the middle rate of the family), the largest
     admissible one its limit (0 if none); the restoring directions as when moving."""
     res = SearchResult(rate, None, None)
-    fracs = REST_FRACTIONS
-    cands = []
-    for a in (0, 1):
-        for f in fracs:
-            c = np.zeros(2)
-            c[a] = -back[a] * f
-            cands.append(c)
-    tested = batch.run(u_now, cands, hold, [rate] * len(cands))
-    for a in (0, 1):
-        n = len(fracs)
-        mine = tested[n * a:n * (a + 1)]
-        ok = [(f, t) for f, t in zip(fracs, mine, strict=True) if t.admissible]
-        f, t = ok[0] if ok else (0.0, mine[-1])
-        res.limits.append(DirectionLimit(a, -back[a], -back[a] * f, t))
+    _worsening_starts(batch, res, u_now, np.zeros(2), [True, True], back, hold, rate)
     _restoring_limits(batch, res, u_now, u_now, back, hold, rate, cfg)
     res.n_rollouts = batch.count
     return res

@@ -65,7 +65,12 @@ def build_simulation(cfg: SimulatorConfig, *, virtual_clock: bool = False
     machine = truth_machine(spec, machine_file=cfg.machine or None, payload=float(payload),
                             friction=friction, slope=cfg.slope, rng=plant_rng(cfg.seed))
     steps = int(round(1.0 / (cfg.rate * cfg.dt)))
-    plant = Plant(machine, rest_state(machine, q4, q5), cfg.dt, cfg.command_timeout)
+    try:
+        x0 = rest_state(machine, q4, q5)
+    except ValueError as exc:
+        where = f'scenario {cfg.scenario}' if cfg.scenario else 'initial_boom / initial_stick'
+        raise ValueError(f'start pose of {where}: {exc}') from exc
+    plant = Plant(machine, x0, cfg.dt, cfg.command_timeout)
     slope = machine_slope(machine)
     suite = SensorSuite(profile, steps * cfg.dt, machine.params.gravity, slope, cfg.seed,
                         odom=cfg.publish_odom, spool_feedback=cfg.spool_feedback)
