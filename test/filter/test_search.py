@@ -210,3 +210,21 @@ def test_heavier_payload_is_the_worse_side_for_the_rear_edge():
                     assert heavy.t_unload <= light.t_unload + 0.01, (t, k, cands)
                 else:
                     assert heavy.score <= light.score + 1e-3, (t, k, cands)
+
+
+def test_a_candidate_that_fails_on_the_worse_member_is_not_rolled_out_again():
+    """The batch rolls out the worse side first and the model only for what it admitted: the
+    verdicts are those of rolling every member out (each alone here), with fewer rollouts."""
+    light, x, u = state_of('aggressive', 0.62, payload=4000.0)
+    heavy = Predictor(load_machine(payload=5000.0), horizon=3.0, dt=3e-3, sample_dt=0.05)
+    cands = [u * k for k in (1.0, 0.75, 0.5, 0.25, 0.0)]
+    both = LS._Batch([light, heavy], x, CFG)
+    got = both.run(u, cands, HOLD, [2.0] * len(cands))
+    alone = [LS._Batch([p], x, CFG).run(u, cands, HOLD, [2.0] * len(cands))
+             for p in (light, heavy)]
+    for i, c in enumerate(got):
+        assert c.admissible == (alone[0][i].admissible and alone[1][i].admissible), i
+        if c.admissible:
+            assert c.min_margin == pytest.approx(min(a[i].min_margin for a in alone))
+    assert any(c.admissible for c in got) and not all(c.admissible for c in got)
+    assert both.count == len(cands) + sum(a.admissible for a in alone[1])

@@ -165,7 +165,10 @@ class SearchResult:
 
 
 class _Batch:
-    """Candidate tables for every ensemble member, rolled out in one compiled call each."""
+    """Candidate tables for every ensemble member, rolled out in one compiled call each: the
+    worse side first, then each other member only for the candidates every member before it
+    admitted (a candidate that fails on one member is not admissible whatever the others say;
+    its figures are then those of the members it was rolled out on)."""
 
     def __init__(self, models: list[Any], x0: np.ndarray, cfg: LimitSearchConfig) -> None:
         self.models, self.x0, self.cfg = models, x0, cfg
@@ -182,16 +185,24 @@ class _Batch:
             t_rest = BR.candidate_table(u_now, c, hold, r, uts[i], uvs[i])
             t_end = min(self.cfg.max_rollout, t_rest + self.cfg.settle_time)
             steps[i] = int(math.ceil(t_end / self.dt))
+        n_m = len(self.models)
+        summaries = np.empty((n_m, n, IN.N_SUMMARY))
+        todo = np.arange(n)
+        for m in range(n_m - 1, -1, -1):     # the worse side (last) first, the model last
+            sub = np.empty((todo.size, IN.N_SUMMARY))
+            if todo.size:
+                BR.rollout_tables(self.x0, uts[todo], uvs[todo], self.dt, steps[todo],
+                                  self.models[m].machine.P, sub, True)
+            if m < n_m - 1:      # failed on a worse member already: not rolled out again
+                summaries[m] = summaries[m + 1]
+            summaries[m, todo] = sub
+            self.count += int(todo.size)
+            if np.any(sub[:, IN.S_STATUS] == IN.STATUS_DIVERGED):
+                raise ModelDivergence(float(sub[0, IN.S_T_END]), 'limit search rollout diverged')
+            todo = todo[[self._passes(row) for row in sub]]
         worst: list[Candidate] = []
-        summaries = np.empty((len(self.models), n, IN.N_SUMMARY))
-        for m, pred in enumerate(self.models):
-            BR.rollout_tables(self.x0, uts, uvs, self.dt, steps, pred.machine.P, summaries[m],
-                              True)
-        self.count += n * len(self.models)
         for i in range(n):
             s = summaries[:, i]
-            if np.any(s[:, IN.S_STATUS] == IN.STATUS_DIVERGED):
-                raise ModelDivergence(float(s[0, IN.S_T_END]), 'limit search rollout diverged')
             tu = s[:, IN.S_T_UNLOAD]
             t_unload = float(np.nanmin(tu)) if np.any(np.isfinite(tu)) else math.nan
             mm = float(s[:, IN.S_MIN_MARGIN].min())
@@ -199,6 +210,11 @@ class _Batch:
             ok = (not math.isfinite(t_unload)) and not over and mm >= self.cfg.safe_margin
             worst.append(Candidate(cands[i].copy(), rates[i], mm, t_unload, over, ok))
         return worst
+
+    def _passes(self, s: np.ndarray) -> bool:
+        """One member's summary admits its candidate (no unload or overturn, the margin)."""
+        return bool(not math.isfinite(s[IN.S_T_UNLOAD]) and s[IN.S_STATUS] !=
+                    IN.STATUS_OVERTURNED and s[IN.S_MIN_MARGIN] >= self.cfg.safe_margin)
 
 
 def restoring(x0: np.ndarray, P: np.ndarray, rear_at_risk: bool) -> tuple[int, int]:
