@@ -180,6 +180,7 @@ def test_the_results_page_is_written_from_the_run_directories(quick, tmp_path, c
     assert f'**{s["detected"]} of {s["lift_off_trials"]}**' in text
     assert f'{s["lead_time_s"]["p50"]:.2f}' in text
     assert '| `warning_margin` |' in text
+    assert '### quick: `quick` (config/campaigns/quick.yaml)' in text    # not /home/...
     b = next(ln for ln in text.splitlines() if ln.startswith('| b |'))
     assert '+0.000 / 0.000' in b and '+0.0 / 0.0' in b and b.endswith('| none |')
     assert results_main(['-o', str(page), '--campaign', f'x={tmp_path / "nothing"}']) == 2

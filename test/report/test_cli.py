@@ -12,14 +12,12 @@ import re
 import subprocess
 import sys
 
+from import_probe import probe
+
 from tipover_monitor.report.progress import Progress
 
 ROOT = Path(__file__).resolve().parents[2]
-PROBE = ('import sys; from tipover_monitor.report import validation\n'
-         'try:\n    validation.main(sys.argv[1:])\n'
-         'except SystemExit as e:\n    code = e.code\n'
-         'heavy = [m for m in ("numba", "matplotlib", "scipy") if m in sys.modules]\n'
-         'print("LOADED", heavy)\nsys.exit(code)\n')
+PROBE = probe('validation')
 
 
 def _run(*args: str, cwd: Path) -> subprocess.CompletedProcess[str]:

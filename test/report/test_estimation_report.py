@@ -12,16 +12,14 @@ import re
 import subprocess
 import sys
 
+from import_probe import probe
+
 from tipover_monitor.monitor.codes import ESTIMATE_DEGRADED, ESTIMATE_OK
 from tipover_monitor.report import estimation
 from tipover_monitor.report.estimation_runs import Case, run_case
 
 ROOT = Path(__file__).resolve().parents[2]
-PROBE = ('import sys; from tipover_monitor.report import estimation\n'
-         'try:\n    estimation.main(sys.argv[1:])\n'
-         'except SystemExit as e:\n    code = e.code\n'
-         'heavy = [m for m in ("numba", "matplotlib", "scipy") if m in sys.modules]\n'
-         'print("LOADED", heavy)\nsys.exit(code)\n')
+PROBE = probe('estimation')
 
 
 def test_help_describes_the_stages_and_starts_nothing(tmp_path: Path) -> None:

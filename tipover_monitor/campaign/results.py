@@ -25,7 +25,9 @@ from typing import Any
 import numpy as np
 
 from tipover_monitor.campaign.outputs import typed_rows
+from tipover_monitor.report.formatting import cell
 
+REPO = Path(__file__).resolve().parents[2]
 
 @dataclass(frozen=True)
 class Run:
@@ -43,12 +45,17 @@ def load_run(label: str, path: Path) -> Run:
     return Run(label, path, json.loads(s.read_text(encoding='utf-8')), typed_rows(t))
 
 
-def _n(v: Any, fmt: str = '.2f') -> str:
-    return format(v, fmt) if isinstance(v, (int, float)) and math.isfinite(v) else '-'
+def _shown(path: str) -> str:
+    """A campaign file as the page shows it: relative to the repository when inside it."""
+    p = Path(path)
+    try:
+        return str(p.resolve().relative_to(REPO))
+    except ValueError:
+        return path
 
 
 def _pct(d: dict[str, Any], fmt: str = '.2f') -> str:
-    return ' / '.join(_n(d.get(k), fmt) for k in ('p5', 'p50', 'p95'))
+    return ' / '.join(cell(d.get(k), fmt) for k in ('p5', 'p50', 'p95'))
 
 
 def campaign_section(r: Run) -> list[str]:
@@ -74,17 +81,17 @@ def campaign_section(r: Run) -> list[str]:
         ('lifted an edge with the limiter', f'{s.get("lift_off_with_limiter", "-")} of {n_lim}'),
         ('motion delivered with the limiter p5 / p50 / p95', _pct(s['motion_delivered'])),
         ('payload estimate error p5 / p50 / p95 (%)', _pct(s['payload_error'], '.1f')),
-        ('false alarms per hour, no limiter', f'{_n(fa["per_hour"], ".0f")} /h over '
-         f'{_n(fa["hours"], ".2f")} h; {_n(fa["per_hour_margin"], ".0f")} /h against the true '
+        ('false alarms per hour, no limiter', f'{cell(fa["per_hour"], ".0f")} /h over '
+         f'{cell(fa["hours"], ".2f")} h; {cell(fa["per_hour_margin"], ".0f")} /h against the true '
          'margin'),
-        ('... slow_safe', '-' if not slow else f'{_n(slow["per_hour"], ".0f")} /h '
+        ('... slow_safe', '-' if not slow else f'{cell(slow["per_hour"], ".0f")} /h '
          f'({slow["false_alarms"]} stretches, {slow["trials"]} trials); '
-         f'{_n(slow["per_hour_margin"], ".0f")} /h against the true margin'),
-        ('throughput', f'{_n(tp.get("sim_s_per_wall_s"))} x real time, '
-         f'{_n(tp.get("sim_s_per_wall_s_per_core"))} x per core ({tp.get("workers")} '
-         f'worker(s), {_n(tp.get("wall_s"), ".0f")} s wall)'),
+         f'{cell(slow["per_hour_margin"], ".0f")} /h against the true margin'),
+        ('throughput', f'{cell(tp.get("sim_s_per_wall_s"))} x real time, '
+         f'{cell(tp.get("sim_s_per_wall_s_per_core"))} x per core ({tp.get("workers")} '
+         f'worker(s), {cell(tp.get("wall_s"), ".0f")} s wall)'),
     ]
-    out = [f'### {r.label}: `{s["campaign"]}` ({s["campaign_file"]})', '',
+    out = [f'### {r.label}: `{s["campaign"]}` ({_shown(s["campaign_file"])})', '',
            '| figure | value |', '|---|---|']
     out += [f'| {k} | {v} |' for k, v in rows]
     worst = s.get('worst', {})
@@ -103,13 +110,13 @@ def threshold_section(s: dict[str, Any]) -> list[str]:
     for key, sweep in s.get('thresholds', {}).items():
         if not sweep:
             continue
-        out += [f'| `{key}` | ' + ' | '.join(_n(p['value'], 'g') for p in sweep) + ' |',
+        out += [f'| `{key}` | ' + ' | '.join(cell(p['value'], 'g') for p in sweep) + ' |',
                 '|---|' + '---|' * len(sweep)]
         for what, k, fmt in (('warned < 1 s ahead or missed', 'late', 'd'),
                              ('missed (any)', 'missed_any', 'd'),
                              ('false alarms /h', 'false_alarms_per_hour', '.0f'),
                              ('median lead s', 'lead_p50_s', '.2f')):
-            out.append(f'| {what} | ' + ' | '.join(_n(p.get(k), fmt) for p in sweep) + ' |')
+            out.append(f'| {what} | ' + ' | '.join(cell(p.get(k), fmt) for p in sweep) + ' |')
         out.append('')
     return out
 
@@ -146,17 +153,17 @@ def model_form_section(runs: list[Run]) -> list[str]:
                      != (mine[k]['first_lift_s'] is None))
         fa = s['false_alarms']
         shift = ('(reference)' if r is runs[0] else
-                 f'{_n(float(np.median(d_lift)) if d_lift else math.nan, "+.3f")} / '
-                 f'{_n(max(map(abs, d_lift)) if d_lift else math.nan, ".3f")}')
-        lead = '-' if r is runs[0] or not d_lead else _n(float(np.median(d_lead)), '+.3f')
+                 f'{cell(float(np.median(d_lift)) if d_lift else math.nan, "+.3f")} / '
+                 f'{cell(max(map(abs, d_lift)) if d_lift else math.nan, ".3f")}')
+        lead = '-' if r is runs[0] or not d_lead else cell(float(np.median(d_lead)), '+.3f')
         dmax = '-' if r is runs[0] or not d_max else (
-            f'{_n(float(np.median(d_max)), "+.1f")} / '
-            f'{_n(float(np.percentile(np.abs(d_max), 95)), ".1f")}')
+            f'{cell(float(np.median(d_max)), "+.1f")} / '
+            f'{cell(float(np.percentile(np.abs(d_max), 95)), ".1f")}')
         out.append(
             f'| {r.label} | {s["lift_off_trials"]} | {s["detected"]} | {s["missed"]} '
             f'({s["missable"]}) | {_pct(s["lead_time_s"])} | '
-            f'{_n(float(np.median(lifts)) if lifts else math.nan, ".1f")} | {s["overturned"]} | '
-            f'{_n(fa["per_hour"], ".0f")} ({_n(fa["per_hour_margin"], ".0f")}) | {shift} | '
+            f'{cell(float(np.median(lifts)) if lifts else math.nan, ".1f")} | {s["overturned"]} | '
+            f'{cell(fa["per_hour"], ".0f")} ({cell(fa["per_hour_margin"], ".0f")}) | {shift} | '
             f'{lead} | {dmax} | {"-" if r is runs[0] else (", ".join(one) or "none")} |')
     return out + ['']
 

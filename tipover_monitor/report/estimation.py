@@ -28,10 +28,13 @@ from pathlib import Path
 import sys
 from typing import TYPE_CHECKING
 
+from tipover_monitor.report.command_line import report_parser
+
 if TYPE_CHECKING:
     from tipover_monitor.report.estimation_runs import Case, CaseResult
 
 N_STAGES = 5
+
 REPO = Path(__file__).resolve().parents[2]
 SAMPLE_BAGS = ('pick_and_place', 'aggressive', 'low_friction')
 SCENARIOS = ('pick_and_place', 'aggressive', 'work_cycle', 'slow_safe')
@@ -41,16 +44,8 @@ CUT_AT = 6.0   # s: the stream that stops in the degraded cases
 
 
 def parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog='estimation_report', description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter,
-                                 epilog='Also: python -m tipover_monitor.report.estimation. '
-                                        'Exit 0 when the report is written.')
-    ap.add_argument('--out', default='docs', metavar='DIR',
-                    help='output directory for estimation.md and figures/ (default: docs)')
-    ap.add_argument('--quick', action='store_true',
-                    help='one case per stage (for the test); the committed report is the '
-                         'full run')
-    return ap
+    return report_parser('estimation_report', __doc__, 'estimation.md',
+                         'one case per stage (for the test); the committed report is the full run')
 
 
 def cases(quick: bool) -> dict[str, list[Case]]:

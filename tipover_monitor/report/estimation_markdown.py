@@ -10,10 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from .estimation_runs import CaseResult
-
-
-def _f(v: float, fmt: str = '.2f') -> str:
-    return format(v, fmt) if isinstance(v, (int, float)) and math.isfinite(v) else '-'
+from .formatting import cell
 
 
 def _status(r: CaseResult) -> str:
@@ -45,12 +42,12 @@ def phantom_edge_s(r: CaseResult) -> float:
 
 def _row(r: CaseResult, first: str) -> str:
     e = r.errors
-    return (f'| {first} | {_f(e.pitch_rms_mrad)} / {_f(e.pitch_max_mrad)} | '
-            f'{_f(e.heave_rms_mm)} / {_f(e.heave_max_mm)} | '
-            f'{_f(e.fn_rear_rms_kn, ".1f")} / {_f(e.fn_rear_max_kn, ".1f")} | '
-            f'{_f(e.payload_err_5s_pct, "+.1f")} / {_f(e.payload_err_pct, "+.1f")} | '
-            f'{_f(slope_error_bearing_mrad(r), ".1f")} | {_f(e.state_age_ms, ".1f")} | '
-            f'{_f(phantom_edge_s(r), ".1f")} | {_status(r)} | {_f(r.first_lift)} |')
+    return (f'| {first} | {cell(e.pitch_rms_mrad)} / {cell(e.pitch_max_mrad)} | '
+            f'{cell(e.heave_rms_mm)} / {cell(e.heave_max_mm)} | '
+            f'{cell(e.fn_rear_rms_kn, ".1f")} / {cell(e.fn_rear_max_kn, ".1f")} | '
+            f'{cell(e.payload_err_5s_pct, "+.1f")} / {cell(e.payload_err_pct, "+.1f")} | '
+            f'{cell(slope_error_bearing_mrad(r), ".1f")} | {cell(e.state_age_ms, ".1f")} | '
+            f'{cell(phantom_edge_s(r), ".1f")} | {_status(r)} | {cell(r.first_lift)} |')
 
 
 HEAD = ('| {0} | pitch rms / max (mrad) | heave rms / max (mm) | F_rear rms / max (kN) | '
@@ -76,9 +73,9 @@ def _degraded_row(r: CaseResult) -> str:
     given = ~r.series.stale
     first_stale = (float(r.series.t[after & r.series.stale][0])
                    if (after & r.series.stale).any() else math.nan)
-    return (f'| {what} | {_status(r)} | {_f(e.fn_rear_rms_kn, ".1f")} | '
-            f'{_f(e.payload_err_pct, "+.1f")} | {_f(stale_after, ".0f")} | '
-            f'{_f(first_stale - c.cut_after if c.cut else math.nan, ".2f")} | '
+    return (f'| {what} | {_status(r)} | {cell(e.fn_rear_rms_kn, ".1f")} | '
+            f'{cell(e.payload_err_pct, "+.1f")} | {cell(stale_after, ".0f")} | '
+            f'{cell(first_stale - c.cut_after if c.cut else math.nan, ".2f")} | '
             f'{int(given.sum())} / {n} |')
 
 
@@ -168,10 +165,10 @@ def _live_lines(live: list) -> list[str]:  # noqa: ANN001
            '(ms) | first lift-off (s) | estimate back down after (s) | payload err end (%) |',
            '|---|---|---|---|---|---|---|---|---|']
     for r in live:
-        out.append(f'| {r.bag} | {r.n} | {r.ok_pct:.0f} % | {_f(r.pitch_rms_mrad)} | '
-                   f'{_f(r.fn_rear_rms_kn, ".1f")} | {_f(r.age_ms_mean, ".0f")} / '
-                   f'{_f(r.age_ms_p99, ".0f")} | {_f(r.first_lift)} | {_f(r.landed_lag)} | '
-                   f'{_f(r.payload_err_pct, "+.1f")} |')
+        out.append(f'| {r.bag} | {r.n} | {r.ok_pct:.0f} % | {cell(r.pitch_rms_mrad)} | '
+                   f'{cell(r.fn_rear_rms_kn, ".1f")} | {cell(r.age_ms_mean, ".0f")} / '
+                   f'{cell(r.age_ms_p99, ".0f")} | {cell(r.first_lift)} | {cell(r.landed_lag)} | '
+                   f'{cell(r.payload_err_pct, "+.1f")} |')
     worst = max(live, key=lambda r: r.pitch_rms_mrad)
     out += ['', f'Live the estimate is older (the node fuses when its rollouts let it: '
                 f'{min(r.age_ms_mean for r in live):.0f}-{max(r.age_ms_mean for r in live):.0f} '

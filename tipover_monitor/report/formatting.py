@@ -23,3 +23,8 @@ def num(v: float, nd: int = 1) -> str:
 def mm(v: float, nd: int = 1) -> str:
     """A length in m shown in mm."""
     return fmt(1e3 * v, nd, 'mm')
+
+
+def cell(v: object, spec: str = '.2f') -> str:
+    """A table cell: ``v`` formatted with ``spec`` if it is a finite number, else a dash."""
+    return format(v, spec) if isinstance(v, (int, float)) and math.isfinite(v) else '-'

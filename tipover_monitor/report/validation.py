@@ -26,6 +26,8 @@ from pathlib import Path
 import subprocess
 import sys
 
+from tipover_monitor.report.command_line import report_parser
+
 REPO = Path(__file__).resolve().parents[2]
 N_STAGES = 8
 
@@ -43,16 +45,9 @@ def git_rev() -> str:
 
 
 def parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(prog='validation_report', description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter,
-                                 epilog='Also: python -m tipover_monitor.report.validation. '
-                                        'Exit 0 when the report is written.')
-    ap.add_argument('--out', default='docs', metavar='DIR',
-                    help='output directory for validation.md and figures/ (default: docs)')
-    ap.add_argument('--quick', action='store_true',
-                    help='tiny grids and no reference integrator (for the test); the '
+    return report_parser('validation_report', __doc__, 'validation.md',
+                         'tiny grids and no reference integrator (for the test); the '
                          'committed report is the full run')
-    return ap
 
 
 def main(argv: list[str] | None = None) -> int:
