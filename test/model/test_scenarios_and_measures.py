@@ -190,3 +190,21 @@ def test_zmp_from_the_motion_is_where_the_ground_reaction_acts(slope, friction):
     zmp = ((x_edge * fn).sum(1) + (y_patch * ff).sum(1)) / fn.sum(1) - q[:, 0]
     assert np.max(r.measure('lift_rear')) > 0.0 and np.ptp(q[:, 2]) > 0.01
     np.testing.assert_allclose(r.measure('zmp'), zmp, rtol=0, atol=1e-6)
+
+
+@pytest.mark.parametrize('true_payload', [1000.0, 5000.0])
+def test_payload_estimate_is_valid_within_a_second_at_rest(true_payload: float) -> None:
+    """At rest at the seed's start pose (q4 0.9, q5 -2.4: the load hangs close in, the least
+    information per second of the working poses), prior 3000 kg: valid within 1 s, within 10 %
+    of the truth (the prior's share then: 80 kg for 1000 kg). (Before: valid only after ~7.5 s
+    at rest; until then the model kept the prior, and the limiter cut a 1000 kg extension to
+    77 % for a 3000 kg machine.)"""
+    plant = load_machine(payload=true_payload)
+    r = simulate(plant, rest_state(plant, 0.9, -2.4), ValveProfile.constant(0.0, 0.0), 1.0,
+                 sample_dt=0.01)
+    est = PayloadEstimator(load_machine(), prior=3000.0)
+    for i in range(len(r.t)):
+        tau = joint_torques_from_pressures(plant, r.q[i], r.qd[i], r.pressures[i])
+        est.update(r.q[i], r.qd[i], np.zeros(5), tau, 0.01)
+    assert est.valid
+    assert abs(est.estimate - true_payload) < 0.1 * true_payload

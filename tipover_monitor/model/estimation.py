@@ -86,7 +86,12 @@ class PayloadEstimator:
     """Exponentially weighted least squares of the payload mass (kg) from pressures.
 
     ``time_constant`` (s) sets the forgetting; ``prior`` (kg) seeds the estimate with weight
-    ``prior_weight`` (in units of phi^2 s). ``valid`` turns True once enough information came in.
+    ``prior_weight`` (in units of phi^2 s). ``valid`` turns True once the data outweigh the
+    prior ten to one. phi^2 runs at 1.1e3-4e3 (N m/kg)^2 per second of data over the working
+    poses (1.1e3 at the seed's start pose q4 0.9, q5 -2.4, where the load hangs close in), so
+    the default 30 is 0.01-0.03 s of data and the estimate is valid after 0.1-0.3 s of it.
+    (With 300, at that pose and the 3 s forgetting, the sums reach ten times the prior only
+    after ~7.5 s at rest: the model kept the prior that long, 3000 kg for a 1000 kg load.)
 
     The regressor phi and the torque residual tau - tau0 are low-passed alike (first order,
     ``filter_time_constant``) before they enter the sums: phi is linear in the accelerations,
@@ -102,7 +107,7 @@ class PayloadEstimator:
     """
 
     def __init__(self, machine: Machine, prior: float = 0.0, time_constant: float = 3.0,
-                 prior_weight: float = 300.0, max_payload: float = 2.0e4,
+                 prior_weight: float = 30.0, max_payload: float = 2.0e4,
                  filter_time_constant: float = 0.15) -> None:
         self.m0 = Machine(replace(machine.params, payload=replace(machine.params.payload,
                                                                   mass=0.0)))
@@ -176,7 +181,7 @@ class PayloadEstimator:
 
     @property
     def estimate(self) -> float:
-        w0 = self.prior_weight  # phi^2 ~ 3e3 (N m/kg)^2: the default seeds ~0.1 s of data
+        w0 = self.prior_weight  # the default: 0.01-0.03 s of data (see the class)
         m = (self.sxy + w0 * self.prior) / (self.sxx + w0)
         return float(min(max(m, 0.0), self.max))
 
