@@ -228,3 +228,31 @@ def test_a_candidate_that_fails_on_the_worse_member_is_not_rolled_out_again():
             assert c.min_margin == pytest.approx(min(a[i].min_margin for a in alone))
     assert any(c.admissible for c in got) and not all(c.admissible for c in got)
     assert both.count == len(cands) + sum(a.admissible for a in alone[1])
+
+
+def test_the_first_admissible_of_a_list_is_the_largest_admissible_of_all():
+    """``_Batch.first`` (rolls out largest first, stops at the first admissible) picks what
+    rolling every candidate out would pick, with the same figures for it."""
+    for t, scale in ((0.62, 1.0), (0.9, 1.0), (0.9, -0.5)):
+        pred, x, u = state_of('aggressive', t)
+        u = u * scale
+        cands = [u * k for k in (1.0, 0.75, 0.5, 0.25, 0.1, 0.0)]
+        full = LS._Batch([pred], x, CFG).run(u, cands, HOLD, [2.0] * len(cands))
+        part = LS._Batch([pred], x, CFG).first(u, cands, HOLD, [2.0] * len(cands))
+        ok = [i for i, c in enumerate(full) if c.admissible]
+        assert len(part) == (ok[0] + 1 if ok else len(full)), t
+        for a, b in zip(full, part, strict=False):
+            assert (a.admissible, a.min_margin, a.t_unload) == (b.admissible, b.min_margin,
+                                                                 b.t_unload)
+
+
+def test_a_restoring_direction_never_falls_below_the_floor():
+    """Even where no move back is admissible (the aggressive extension at full speed), the
+    restoring directions keep ``restore_floor``, whatever it is set to."""
+    from dataclasses import replace
+
+    pred, x, u = state_of('aggressive', 1.3)
+    for floor in (0.25, 0.75):
+        res = LS.search([pred], x, u, True, HOLD, replace(CFG, restore_floor=floor))
+        back = [d for d in res.limits if d.direction != np.sign(u[d.actuator])]
+        assert len(back) == 2 and all(abs(d.command) >= floor for d in back), floor

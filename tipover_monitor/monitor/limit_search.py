@@ -211,6 +211,19 @@ class _Batch:
             worst.append(Candidate(cands[i].copy(), rates[i], mm, t_unload, over, ok))
         return worst
 
+    def first(self, u_now: np.ndarray, cands: list[np.ndarray], hold: float,
+              rates: list[float]) -> list[Candidate]:
+        """The candidates (listed largest first) rolled out one at a time up to and including
+        the first admissible one: the largest admissible, as if all were rolled out (the ones
+        after it, admissible or not, change nothing), without the long rollouts of the smaller
+        candidates that would pass too. Returns those rolled out."""
+        out: list[Candidate] = []
+        for c, r in zip(cands, rates, strict=True):
+            out += self.run(u_now, [c], hold, [r])
+            if out[-1].admissible:
+                break
+        return out
+
     def _passes(self, s: np.ndarray) -> bool:
         """One member's summary admits its candidate (no unload or overturn, the margin)."""
         return bool(not math.isfinite(s[IN.S_T_UNLOAD]) and s[IN.S_STATUS] !=
@@ -269,10 +282,9 @@ def search(models: list[Any], x0: np.ndarray, u_now: np.ndarray, rear_at_risk: b
             return c
 
         ks = sorted({k_full * f for f in GRID} | {1.0}, reverse=True)
-        grid = batch.run(u_now, [cand(k) for k in ks], hold, [brake.rate] * len(ks))
-        good = [i for i, c in enumerate(grid) if c.admissible]
-        if good:
-            i = good[0]
+        grid = batch.first(u_now, [cand(k) for k in ks], hold, [brake.rate] * len(ks))
+        if grid[-1].admissible:
+            i = len(grid) - 1
             best, k_best = grid[i], ks[i]
             if i > 0:                       # bisection towards the inadmissible neighbour
                 lo, hi = ks[i], ks[i - 1]
@@ -306,23 +318,17 @@ def _worsening_starts(batch: _Batch, res: SearchResult, u_now: np.ndarray, base:
     limited to the largest admissible start (REST_FRACTIONS of full command; from ``base``,
     the command in force, held, then braked at ``rate``), 0 if none: a reversal or a start
     towards the edge is never free because the arm was moving the other way."""
-    cands, who = [], []
     for a in (0, 1):
-        if which[a]:
-            for f in REST_FRACTIONS:
-                c = base.copy()
-                c[a] = -back[a] * f
-                cands.append(c)
-                who.append((a, f))
-    if not cands:
-        return
-    tested = batch.run(u_now, cands, hold, [rate] * len(cands))
-    for a in (0, 1):
-        mine = [(f, t) for (b, f), t in zip(who, tested, strict=True) if b == a]
-        if mine:
-            ok = [(f, t) for f, t in mine if t.admissible]
-            f, t = ok[0] if ok else (0.0, mine[-1][1])
-            res.limits.append(DirectionLimit(a, -back[a], -back[a] * f, t))
+        if not which[a]:
+            continue
+        cands = []
+        for f in REST_FRACTIONS:
+            c = base.copy()
+            c[a] = -back[a] * f
+            cands.append(c)
+        tested = batch.first(u_now, cands, hold, [rate] * len(cands))
+        f = REST_FRACTIONS[len(tested) - 1] if tested[-1].admissible else 0.0
+        res.limits.append(DirectionLimit(a, -back[a], -back[a] * f, tested[-1]))
 
 
 def _from_rest(batch: _Batch, u_now: np.ndarray, back: tuple[int, int], hold: float,
@@ -342,22 +348,19 @@ def _restoring_limits(batch: _Batch, res: SearchResult, u_now: np.ndarray,
                       cfg: LimitSearchConfig) -> None:
     """The restoring directions: never below restore_floor (the operator can always move
     back), free where a full-speed move back still has a safe stop."""
-    cands, who = [], []
     for a in (0, 1):
         now = abs(u_now[a]) if u_now[a] * back[a] > 0.0 else 0.0
-        fracs = sorted({1.0, 0.5, cfg.restore_floor} | ({now} if now > cfg.restore_floor
-                                                         else set()), reverse=True)
+        floor = cfg.restore_floor       # never below it, the fallback included
+        fracs = sorted({f for f in (1.0, 0.5, now) if f > floor} | {floor}, reverse=True)
+        cands = []
         for f in fracs:
             c = limited.copy()
             c[a] = back[a] * f
             cands.append(c)
-            who.append((a, f))
-    tested = batch.run(u_now, cands, hold, [rate] * len(cands))
-    for a in (0, 1):
-        mine = [(f, t) for (b, f), t in zip(who, tested, strict=True) if b == a]
-        passed = [(f, t) for f, t in mine if t.admissible]
-        f, t = passed[0] if passed else mine[-1]
-        res.limits.append(DirectionLimit(a, back[a], back[a] * f, t))
+        tested = batch.first(u_now, cands, hold, [rate] * len(cands))
+        # the first admissible, else the floor (the last) all the same
+        f = fracs[len(tested) - 1]
+        res.limits.append(DirectionLimit(a, back[a], back[a] * f, tested[-1]))
 
 
 def search_entries(res: SearchResult, u: np.ndarray) -> list[WhatIfResult]:
