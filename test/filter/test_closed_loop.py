@@ -78,7 +78,7 @@ def test_limiter_keeps_the_machine_upright_without_lift_or_rocking(scenario, cal
     """Each lifts an edge unlimited; limited, none lifts more than 5 mm (none lifts at all
     here) and the base rocks less after the intervention than unlimited, except on the slow
     creep and pick-and-place, where the limiter's stop-and-go near the static limit rocks it
-    more (16 vs 9 kN, 20 vs 14 kN, docs/limits.md)."""
+    more (12 vs 9 kN, 15 vs 14 kN, docs/limits.md)."""
     free = run_closed_loop(scenario, limiter=False)
     lim = run_closed_loop(scenario, limiter=True)
     assert free.max_rear_lift > 0.02
