@@ -3,23 +3,23 @@ rosbag2_bagfile_information:
   compression_mode: ''
   custom_data: null
   duration:
-    nanoseconds: 22485803529
+    nanoseconds: 24478893022
   files:
   - duration:
-      nanoseconds: 22485803529
-    message_count: 14580
+      nanoseconds: 24478893022
+    message_count: 16364
     path: low_friction.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797399430786748531
-  message_count: 14580
+      nanoseconds_since_epoch: 1797424411953899901
+  message_count: 16364
   relative_file_paths:
   - low_friction.mcap
   ros_distro: jazzy
   starting_time:
-    nanoseconds_since_epoch: 1797399430786748531
+    nanoseconds_since_epoch: 1797424411953899901
   storage_identifier: mcap
   topics_with_message_count:
-  - message_count: 64
+  - message_count: 72
     topic_metadata:
       name: /diagnostics
       offered_qos_profiles:
@@ -42,7 +42,7 @@ rosbag2_bagfile_information:
       type: diagnostic_msgs/msg/DiagnosticArray
       type_description_hash: 
         RIHS01_5a8a36efb05fb25070fa0fb3810290c0e6cd4862b54a8fb975a1ee8dc55a333e
-  - message_count: 989
+  - message_count: 1131
     topic_metadata:
       name: /tipover/command_limits
       offered_qos_profiles:
@@ -65,7 +65,7 @@ rosbag2_bagfile_information:
       type: tipover_msgs/msg/CommandLimits
       type_description_hash: 
         RIHS01_2b7e8f6bc5167a3b6aeeecb64d99d437f75770a8fc37be9147dc40640acf1bd4
-  - message_count: 988
+  - message_count: 1131
     topic_metadata:
       name: /tipover/risk
       offered_qos_profiles:
@@ -88,7 +88,7 @@ rosbag2_bagfile_information:
       type: tipover_msgs/msg/TipOverRisk
       type_description_hash: 
         RIHS01_96324d93d8b684b956e01870a2b7e8cb14138318b12818a8da42409e07f12fc5
-  - message_count: 2180
+  - message_count: 2411
     topic_metadata:
       name: /hydraulic_state
       offered_qos_profiles:
@@ -111,7 +111,7 @@ rosbag2_bagfile_information:
       type: tipover_msgs/msg/HydraulicState
       type_description_hash: 
         RIHS01_52e9aaf556632f0caad42f37cd1e9c1f881db9e05bc92637cc46512891731a0f
-  - message_count: 4344
+  - message_count: 4821
     topic_metadata:
       name: /imu
       offered_qos_profiles:
@@ -134,7 +134,7 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/Imu
       type_description_hash: 
         RIHS01_7d9a00ff131080897a5ec7e26e315954b8eae3353c3f995c55faf71574000b5b
-  - message_count: 2169
+  - message_count: 2407
     topic_metadata:
       name: /joint_states
       offered_qos_profiles:
@@ -157,7 +157,7 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/JointState
       type_description_hash: 
         RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
-  - message_count: 2170
+  - message_count: 2408
     topic_metadata:
       name: /sim/ground_truth
       offered_qos_profiles:
@@ -180,7 +180,7 @@ rosbag2_bagfile_information:
       type: tipover_msgs/msg/GroundTruth
       type_description_hash: 
         RIHS01_e1438656bfac219318d8365cf6c96fc424277097c4cd0d2047015e382a93c38f
-  - message_count: 539
+  - message_count: 641
     topic_metadata:
       name: /tipover/prediction
       offered_qos_profiles:
@@ -203,7 +203,7 @@ rosbag2_bagfile_information:
       type: tipover_msgs/msg/StabilityPrediction
       type_description_hash: 
         RIHS01_b847e080b2cd9090e4855a4587475415e2c26d500434cf3e8f18bbde25725398
-  - message_count: 539
+  - message_count: 641
     topic_metadata:
       name: /tipover/state_estimate
       offered_qos_profiles:
@@ -226,7 +226,7 @@ rosbag2_bagfile_information:
       type: tipover_msgs/msg/StateEstimate
       type_description_hash: 
         RIHS01_0fd8d9a7c6dd6f90c7ede4bb3a865a33234c35680a4fde4df2f5da290a449da1
-  - message_count: 598
+  - message_count: 701
     topic_metadata:
       name: /valve_cmd
       offered_qos_profiles:

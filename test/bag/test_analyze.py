@@ -1,11 +1,16 @@
 # SPDX-License-Identifier: Apache-2.0
 """Offline analysis of the sample bags (recorded live over DDS with the realistic sensors)
-reproduces the live risk timeline up to the first lift-off: risk level equal >= 90 % of the
-time, equal within +/- 0.25 s >= 98 % of the time, first WARNING within 0.25 s of the live one,
-the same highest level. After a lift-off the machine rests near its limit (or lies on its side)
-and the level hovers at a threshold: the live predictor and the offline one see the same
-samples at other instants (the live one takes them when its rollouts let it) and cross it in
-other cycles; over the whole run they agree >= 55 % (measured 59-81 %)."""
+reproduces the live risk timeline up to the first lift-off: WARNING-or-worse or not the same
+>= 98 % of the time, the exact level equal >= 60 % and within +/- 0.25 s >= 75 %, first
+WARNING within 0.25 s of the live one, the same highest level. The exact level counts SAFE vs
+CAUTION too: with the payload estimate valid 0.6 s after start (2026-12-16) the model carries
+the 5000 kg from the start, and the machine standing before the profile sits at a min margin
+of ~0.38-0.43, in the caution band's hysteresis, where the live and the offline predictor
+flip between SAFE and CAUTION at instants set by the samples each took (measured on the
+bags of 2026-12-16 12:34: 69-95 % equal, 81-96 % within 0.25 s, 99.8-100 % WARNING-or-not;
+the bags of the morning, on the 3000 kg prior, stood at SAFE: 91.5-95.6 / 98.4-99.9 %).
+After a lift-off the machine rests near its limit (or lies on its side) and the level hovers
+at a threshold; over the whole run they agree >= 55 % (measured 76-90 %)."""
 
 from __future__ import annotations
 
@@ -14,8 +19,9 @@ import pytest
 
 from tipover_monitor.bag import analyze, bagio
 
-AGREE_EXACT = 0.90
-AGREE_WITHIN_TOL = 0.98
+AGREE_EXACT = 0.60
+AGREE_WITHIN_TOL = 0.75
+AGREE_WARNED = 0.98        # WARNING-or-worse or not, before the first lift-off
 FIRST_WARNING_TOL = 0.25   # s
 AGREE_AFTER = 0.55         # the whole run, lift-off and what follows included
 
@@ -31,10 +37,12 @@ def test_offline_reproduces_live_risk(name, tmp_path):
     c = s.live_vs_offline
     assert c, 'no live risk timeline compared'
     if 'exact_before_lift' in c:
+        assert c['warned_before_lift'] >= AGREE_WARNED, c
         assert c['exact_before_lift'] >= AGREE_EXACT, c
         assert c['within_tol_before_lift'] >= AGREE_WITHIN_TOL, c
         assert c['exact'] >= AGREE_AFTER, c
     else:
+        assert c['warned'] >= AGREE_WARNED, c
         assert c['exact'] >= AGREE_EXACT and c['within_tol'] >= AGREE_WITHIN_TOL, c
     assert s.first_warning is not None and s.live_first_warning is not None
     assert abs(s.first_warning - s.live_first_warning) <= FIRST_WARNING_TOL

@@ -51,19 +51,64 @@ def _harness(name: str):
     return r.risk_t - t_cmd, r.risk_level.astype(int), t_lift
 
 
-def _live(launch_process, probe, name: str):  # noqa: F811
+def _profile_held(name: str, t: np.ndarray, u: np.ndarray, t_cmd: float,
+                  t_end: float) -> float:
+    """Longest stretch (s) up to ``t_end`` in which the command the live plant held (``u`` at
+    ``t``, from ``sim/ground_truth``) was more than 0.1 away from the scenario's profile at the
+    same time after the onset: a plant that lost its commands for a while (a starved player:
+    the simulator's command timeout then zeroes them, an abrupt stop) did not play the
+    harness's scenario."""
+    from tipover_monitor.model.scenario import load_scenario
+
+    prof = load_scenario(name).profile
+    tt = np.linspace(0.0, prof.times[-1], 20001)
+    pu = np.array([prof.at(x) for x in tt])
+    p_onset = _onset(tt, pu)
+    off = np.array([np.abs(np.asarray(prof.at(min(max(x - t_cmd + p_onset, 0.0),
+                                                      prof.times[-1]))) - ui).max() > 0.1
+                    for x, ui in zip(t, u, strict=True)]) & (t <= t_end)
+    longest, start = 0.0, None
+    for x, o in zip(t, off, strict=True):
+        if o and start is None:
+            start = x
+        elif not o and start is not None:
+            longest, start = max(longest, x - start), None
+    return max(longest, (t[-1] - start) if start is not None else 0.0)
+
+
+def _live_once(launch_process, probe, name: str):  # noqa: F811
     start_monitor(launch_process, probe, name)
     probe.spin_for(LEAD_IN)
     play(launch_process, probe, name)
     gts = [(stamp_to_seconds(m.header.stamp), m) for _, m in probe.msgs['sim/ground_truth']]
-    t_cmd = _onset(np.array([t for t, _ in gts]),
-                   np.array([(m.command_boom, m.command_stick) for _, m in gts]))
+    tg = np.array([t for t, _ in gts])
+    ug = np.array([(m.command_boom, m.command_stick) for _, m in gts])
+    t_cmd = _onset(tg, ug)
     lifts = [t for t, m in gts if m.lift_rear > 0.0 and t >= t_cmd]
     t_lift = lifts[0] - t_cmd if lifts else np.nan
     risk = [(stamp_to_seconds(m.header.stamp) - t_cmd, int(m.level))
             for _, m in probe.msgs['tipover/risk']]
     t = np.array([a for a, _ in risk])
     lv = np.array([b for _, b in risk])
+    t_stop = t_cmd + (t_lift if np.isfinite(t_lift) else np.inf)
+    return t, lv, t_lift, _profile_held(name, tg, ug, t_cmd, t_stop)
+
+
+def _live(launch_process, probe, name: str):  # noqa: F811
+    """The live run; once more if its plant did not hold the scenario's commands up to the
+    lift-off (seen once in CI with the whole suite on 2 cores: the live rear edge lifted
+    0.58 s before the harness's, every warning agreeing): that run compares another input,
+    not another loop. A second such run fails the test."""
+    t, lv, t_lift, lost = _live_once(launch_process, probe, name)
+    if lost > 0.06:
+        print(f'{name}: the live plant left the profile for {lost:.3f} s before the lift-off '
+              '(commands starved); running the live side once more')
+        launch_process.stop_all()
+        for topic in probe.msgs:
+            probe.msgs[topic] = []
+        t, lv, t_lift, lost = _live_once(launch_process, probe, name)
+    print(f'{name}: the live plant off the profile for at most {lost:.3f} s before the lift-off')
+    assert lost <= 0.06, f'the live plant left the profile for {lost:.3f} s before the lift-off'
     return t, lv, t_lift
 
 

@@ -50,11 +50,17 @@ def compare_timelines(live: list[tuple[float, int]], offline: list[tuple[float, 
     ok = np.zeros(ts.size, bool)
     for s in range(-k, k + 1):
         ok |= of_ == np.roll(lv_, s)
+    # WARNING-or-worse or not: what the operator is told to act on (the exact level also
+    # counts SAFE vs CAUTION, which a machine standing near caution_margin flips at instants
+    # that depend on the noise the two runs saw)
+    warned = (((lv_ >= RK.WARNING) & (lv_ <= RK.TIPPING))
+              == ((of_ >= RK.WARNING) & (of_ <= RK.TIPPING)))
     before: dict[str, float] = {}
     if until is not None and until > a:
         sel = ts < until
         before = {'exact_before_lift': float(np.mean(lv_[sel] == of_[sel])),
                   'within_tol_before_lift': float(np.mean(ok[sel])),
+                  'warned_before_lift': float(np.mean(warned[sel])),
                   'window_before_lift_s': float(min(until, b) - a)}
     first = {}
     for lev in (RK.CAUTION, RK.WARNING, RK.DANGER, RK.TIPPING):
@@ -64,6 +70,7 @@ def compare_timelines(live: list[tuple[float, int]], offline: list[tuple[float, 
             first[RK.LEVEL_NAMES[lev]] = (float(tl[0] - a) if tl.size else None,
                                     float(to[0] - a) if to.size else None)
     return {'window_s': float(b - a), 'exact': exact, 'within_tol': float(np.mean(ok)),
+            'warned': float(np.mean(warned)),
             'tol_s': tol, 'max_level_live': int(lv_[lv_ <= RK.TIPPING].max(initial=0)),
             'max_level_offline': int(of_[of_ <= RK.TIPPING].max(initial=0)),
             'first_time': first, 't_window_start': float(a), **before}

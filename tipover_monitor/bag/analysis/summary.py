@@ -81,13 +81,14 @@ class Summary:
             firsts = ', '.join(f'{k} {f(v[0])}/{f(v[1])}' for k, v in c['first_time'].items())
             lines.append(f'live vs offline risk level: {100 * c["exact"]:.1f} % of '
                          f'{c["window_s"]:.1f} s equal, {100 * c["within_tol"]:.1f} % within '
-                         f'+/-{c["tol_s"]:.2f} s; first time at level (live/offline from window '
-                         f'start): {firsts}')
+                         f'+/-{c["tol_s"]:.2f} s, WARNING-or-not {100 * c["warned"]:.1f} %; '
+                         f'first time at level (live/offline from window start): {firsts}')
             if 'exact_before_lift' in c:
                 lines.append(f'  before the first lift-off ({c["window_before_lift_s"]:.1f} s): '
                              f'{100 * c["exact_before_lift"]:.1f} % equal, '
                              f'{100 * c["within_tol_before_lift"]:.1f} % within '
-                             f'+/-{c["tol_s"]:.2f} s')
+                             f'+/-{c["tol_s"]:.2f} s, WARNING-or-not '
+                             f'{100 * c["warned_before_lift"]:.1f} %')
         if self.refused:
             lines.append('refused        by the predictor\'s input gate: ' + ', '.join(
                 f'{k} {n}' for k, n in sorted(self.refused.items())))
