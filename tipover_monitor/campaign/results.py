@@ -29,6 +29,7 @@ from tipover_monitor.report.formatting import cell
 
 REPO = Path(__file__).resolve().parents[2]
 
+
 @dataclass(frozen=True)
 class Run:
     label: str

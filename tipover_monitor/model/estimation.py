@@ -22,6 +22,7 @@ import math
 import numpy as np
 
 from . import packing as K
+from .equilibrium import stroke_position
 from .ground import friction_levers, stribeck
 from .hydraulics import V_COULOMB, cylinder_length
 from .machine import Machine
@@ -73,12 +74,10 @@ END_ZONE = 0.01  # m: within this of a stroke end the stop may carry load the pr
 
 def cylinders_in_stroke(machine: Machine, q: np.ndarray) -> np.ndarray:
     """(boom, stick) True where the cylinder is clear of its end stops (pressures = load)."""
-    P = machine.P
     out = np.empty(2, dtype=bool)
-    for k, (joint, off) in enumerate(((3, K.CYL_BOOM), (4, K.CYL_STICK))):
-        length, _ = cylinder_length(q[joint], P, off)
-        y = length - P[off + K.LCLOSED]
-        out[k] = END_ZONE < y < P[off + K.STROKE] - END_ZONE
+    for k, joint in enumerate((3, 4)):
+        y, stroke = stroke_position(machine, joint, q[joint])
+        out[k] = END_ZONE < y < stroke - END_ZONE
     return out
 
 

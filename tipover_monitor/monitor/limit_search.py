@@ -200,6 +200,8 @@ class _Batch:
             if np.any(sub[:, IN.S_STATUS] == IN.STATUS_DIVERGED):
                 raise ModelDivergence(float(sub[0, IN.S_T_END]), 'limit search rollout diverged')
             todo = todo[[self._passes(row) for row in sub]]
+        admitted = np.zeros(n, bool)        # by every member (what is left to do after all)
+        admitted[todo] = True
         worst: list[Candidate] = []
         for i in range(n):
             s = summaries[:, i]
@@ -207,8 +209,8 @@ class _Batch:
             t_unload = float(np.nanmin(tu)) if np.any(np.isfinite(tu)) else math.nan
             mm = float(s[:, IN.S_MIN_MARGIN].min())
             over = bool(np.any(s[:, IN.S_STATUS] == IN.STATUS_OVERTURNED))
-            ok = (not math.isfinite(t_unload)) and not over and mm >= self.cfg.safe_margin
-            worst.append(Candidate(cands[i].copy(), rates[i], mm, t_unload, over, ok))
+            worst.append(Candidate(cands[i].copy(), rates[i], mm, t_unload, over,
+                                   bool(admitted[i])))
         return worst
 
     def first(self, u_now: np.ndarray, cands: list[np.ndarray], hold: float,
