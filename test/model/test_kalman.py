@@ -10,6 +10,7 @@ import math
 from hypothesis import given, settings
 from hypothesis import strategies as st
 import numpy as np
+import pytest
 
 from tipover_monitor.model import kalman as KF
 
@@ -57,3 +58,44 @@ def test_state_problem_matches_its_definition(xs, bad, where):
     else:
         want = 0
     assert got == want
+
+
+
+@pytest.fixture(scope='module')
+def machine():
+    from tipover_monitor.model import load_machine
+
+    return load_machine(payload=5000.0)
+
+
+STROKES_215B = np.array([[-0.3, 0.94], [-2.6, -0.6]])   # inside the 215B's cylinder strokes
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.floats(0.0, 0.9), st.floats(-2.4, -1.0), st.floats(-0.02, 0.02),
+       st.lists(st.floats(-0.5, 0.5), min_size=5, max_size=5),
+       st.floats(-0.8, 0.8), st.floats(-0.8, 0.8))
+def test_write_arm_conserving_keeps_the_base_momentum(machine, q4, q5, q3, qd, qd4, qd5):
+    """The arm is written as ``write_arm`` writes it, only the base rates change besides, and
+    the base rows of M qd (M from eq. 5's trace formulation, ``dynamics_reference``, at the
+    written pose) are what they were with the model's arm rates."""
+    from tipover_monitor.model import base_observer as BO
+    from tipover_monitor.model.dynamics_reference import mass_matrix
+
+    x = np.zeros(18)
+    x[0:5] = (0.01, 0.97, q3, q4, q5)
+    x[5:10] = qd
+    x[10:18] = np.arange(8) + 1.0
+    js = np.array([[q4 + 0.001, qd4, 0.0], [q5 - 0.001, qd5, 0.0]])
+    want = x.copy()
+    KF.write_arm(js, want, STROKES_215B)
+    got = x.copy()
+    BO.write_arm_conserving(js, got, STROKES_215B, machine.P)
+    assert np.array_equal(got[[0, 1, 2, 3, 4, 8, 9]], want[[0, 1, 2, 3, 4, 8, 9]])
+    assert np.array_equal(got[10:], x[10:])
+    M = mass_matrix(got[0:5], machine.params)
+    p_model = (M @ np.r_[x[5:8], x[8:10]])[:3]       # the model's arm rates, at the new pose
+    p_got = (M @ got[5:10])[:3]
+    assert np.allclose(p_got, p_model, rtol=1e-9, atol=1e-9 * np.abs(M).max())
+    if not np.array_equal(want[8:10], x[8:10]):
+        assert not np.array_equal(got[5:8], x[5:8])   # the base took the difference

@@ -106,16 +106,18 @@ def machine():
 
 
 def _stuck_estimator(machine, truth):
-    """An estimator at rest on ``truth``, then put where CI's pick-and-place left it: on the
-    front edge (rear 4.5 mm up, pitched 2 mrad more) on a slope 3.4 mrad off."""
+    """An estimator at rest on ``truth``, then put on the front edge (rear 10 mm up, pitched
+    4 mrad more). Where CI's pick-and-place once left it (4.5 mm, 2 mrad) the model now falls
+    back by itself within 0.4 s: the estimator keeps the base's momentum when it writes the
+    arm tracker's rates (``base_observer.write_arm_conserving``)."""
     est = StateEstimator(machine, 5000.0, CFG)
     for k in range(20):
         for s in _samples(truth, k * 0.01):
             est.add(s, k * 0.01 + 0.001)
-    est.x[1] += 4.5e-3
-    est.x[2] -= 2e-3
-    est.s[0] += 4.5e-3
-    est.s[1] -= 2e-3
+    est.x[1] += 10e-3
+    est.x[2] -= 4e-3
+    est.s[0] += 10e-3
+    est.s[1] -= 4e-3
     est.s[7] -= 3.4e-3
     from tipover_monitor.model import base_observer as BO
 

@@ -18,6 +18,10 @@ machine has them), odometry where it has RTK, and the valve commands.
   ground forces of eq. 9-17 and the hydraulics), driven by the measured arm and pressures: the
   base moves as the model says the measured loads move it, and the IMU (rate, specific force,
   orientation) corrects it. Without an IMU the model alone carries the base (DEGRADED).
+  Where the tracker's arm rates replace the model's at each sample, the base rates change so
+  that the base rows of the generalized momentum M qd stay (``write_arm_conserving``): the
+  model's base does not keep the reaction to an arm motion that did not happen (on the seed's
+  low friction that ran a standing machine's modelled skid away to 2 m/s).
 * **Hidden states.** The LuGre bristles follow the estimated slip velocities through the
   model's eq. (13)-(14); the spools follow the commands through the valve lag (or the measured
   spool positions); the pressures are the measured ones, the model's in between.
@@ -41,6 +45,7 @@ from tipover_monitor.model.estimation import PayloadEstimator, joint_torques_fro
 from tipover_monitor.model.ground import FN_F, FN_R, N_GA, ground_forces
 from tipover_monitor.model.machine import Machine
 from tipover_monitor.model.rhs import AUX_G, N_AUX
+from tipover_monitor.monitor import plausibility as PL
 from tipover_monitor.monitor.command_history import CommandHistory
 from tipover_monitor.monitor.estimator_config import EstimatorConfig
 from tipover_monitor.monitor.estimator_init import initial_state, rest_base
@@ -57,10 +62,8 @@ from tipover_monitor.monitor.samples import (
 )
 
 BRISTLE_PSD = 1e-9       # m^2/s: the LuGre bristle model is the model's
-MAX_BASE_RATE = 2.0     # m/s, rad/s: no base moves like this and stands
 PAYLOAD_PERIOD = 0.0195  # s: the payload regression takes a pressure sample at most this often
 SLOPE_CONTACT = 0.05    # each edge's share of the normal load for the IMU to move the slope
-MAX_PITCH = 0.6         # rad: beyond the overturn (0.35) with a slope
 IMU_ROWS = np.array([BO.Z_GYRO, BO.Z_FX, BO.Z_FZ])
 IMU_ROWS_PITCH = np.array([BO.Z_GYRO, BO.Z_FX, BO.Z_FZ, BO.Z_PITCH])
 ODOM_VAR = np.array([1e-6, 1e-6, 1e-4, 1e-4, 1e-4])   # heave, pitch, their rates and skid's
@@ -104,6 +107,7 @@ class StateEstimator:
         self.n_outliers = 0
         self.n_diverged = 0
         self.n_lost = 0
+        self.n_skid_resets = 0
         self.rest = RestWatch()         # re-locks a model left on one edge at rest
         self.lost = ''                  # why the last state was dropped
         self.last_nis = math.nan
@@ -174,6 +178,7 @@ class StateEstimator:
             try:
                 self._advance(s.stamp)
                 self._use(s)
+                self._bound_skid()
                 problem = self._unphysical()
             except (np.linalg.LinAlgError, ValueError, ZeroDivisionError) as exc:
                 problem = f'numerical failure: {exc}'
@@ -185,19 +190,14 @@ class StateEstimator:
             self.n_fused += 1
         return moved
 
+    def _bound_skid(self) -> None:
+        """An unobserved skid rate that ran away, back to rest (``plausibility.bound_skid``)."""
+        assert self.x is not None
+        self.n_skid_resets += PL.bound_skid(self.x, self.s, self.Pc, INITIAL_STD[BO.S_QD1])
+
     def _unphysical(self) -> str | None:
-        """What is impossible about the estimate, if anything: a filter that lost the base
-        (a violent moment its linearisation could not follow) must not go on predicting."""
-        x = self.x
-        assert x is not None
-        code = KF.state_problem(x, self.Pc, MAX_BASE_RATE, MAX_PITCH, self.max_heave)
-        if code == 0:
-            return None
-        if code == 1:
-            return 'non-finite state'
-        if code == 2:
-            return f'base rates {np.round(x[5:8], 3).tolist()} beyond {MAX_BASE_RATE}'
-        return f'base heave {x[1]:.3f} m, pitch {x[2]:.3f} rad impossible'
+        assert self.x is not None
+        return PL.state_problem(self.x, self.Pc, self.max_heave)
 
     def _lose(self, why: str) -> None:
         """Drop the state: the next release initializes a new one (STALE until then)."""
@@ -253,12 +253,12 @@ class StateEstimator:
         self.stamp = t
 
     def _write_arm(self) -> None:
-        """The arm tracker's angles and rates into x, kept within the cylinder strokes: a
-        tracker that overshoots an end stop (or an inclinometer offset at one) would otherwise
-        push the model's stiff end-stop spring in, and its force would throw the modelled base
-        about (seen on a stick reversal into its stop: 2 m/s of modelled skid)."""
+        """The arm tracker's angles and rates into x, within the cylinder strokes (a tracker
+        beyond an end stop would push the model's stiff stop spring in and throw the modelled
+        base about), the base's momentum kept (``base_observer.write_arm_conserving``)."""
         assert self.x is not None
-        KF.write_arm(self.js, self.x, self.strokes)
+        BO.write_arm_conserving(self.js, self.x, self.strokes, self.P)
+        BO.read_base(self.x, self.s)
 
     def _use(self, s: Sample) -> None:
         assert self.x is not None

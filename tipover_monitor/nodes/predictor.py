@@ -205,6 +205,7 @@ class PredictorNode(Node):
             'model_payload_kg': f'{self.cycle.model_payload:.0f}',
             'fused_states': est.n_fused, 'state_age_s': f'{est.state_age(self.now()):.3f}',
             'imu_outliers': est.n_outliers, 'states_lost': est.n_lost,
+            'skid_resets': est.n_skid_resets,
             'rest_relocks': est.rest.n_relocks,
             'rejected_commands': self.n_cmd_rejected,
             **{f'accepted/{k}': v for k, v in sorted(self.cycle.gate.accepted.items())},

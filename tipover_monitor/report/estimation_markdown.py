@@ -104,12 +104,15 @@ def findings(res: dict[str, list[CaseResult]]) -> list[str]:
             f'average (the streams\' latencies, brought forward by the model).')
     ag = _find(res, scenario='aggressive', profile='realistic', plant='nominal', streams=())
     if ag:
+        lost = ag.errors.status_pct.get('NO_STATE', 0.0)
         out.append(
             f'* The aggressive run overturns the machine: after the first lift-off at '
-            f'{ag.first_lift:.2f} s the estimate follows the base up, and once the pose leaves '
-            f'what the model can hold the estimator drops its state (NO_STATE '
-            f'{ag.errors.status_pct.get("NO_STATE", 0.0):.0f} % of the run): the prediction '
-            f'says it does not know rather than extrapolating a machine on its side.')
+            f'{ag.first_lift:.2f} s the estimate follows the base up; '
+            + (f'once the pose leaves what the model can hold the estimator drops its state '
+               f'(NO_STATE {lost:.0f} % of the run): the prediction says it does not know '
+               f'rather than extrapolating a machine on its side.' if lost >= 0.5 else
+               'it keeps a state to the end of the run (NO_STATE 0 %; TIPPING from the '
+               'unload on), the base staying within what the model can hold.'))
     sl = _find(res, plant='slope_5deg', monitor=())
     slh = _find(res, plant='slope_5deg', monitor=(('friction', 'high'),))
     if sl and slh:
