@@ -20,6 +20,16 @@ float64 brake_rate
 bool soft_stop
 # Rate of that shaped stop (1/s): the fastest stop predicted safe; 0 = not given (brake_rate).
 float64 soft_stop_rate
+# Soft start: in each direction whose SOFT_START_* bit is set, a rise of the command (from
+# rest, to a larger command of the same sign, or from zero after a reversal) is taken at no
+# more than rise_rate per second (1/s), as the predictor's rollouts assumed where a step
+# start was predicted to unload an edge; the other directions rise at once.
+uint8 SOFT_START_BOOM_UP = 1
+uint8 SOFT_START_BOOM_DOWN = 2
+uint8 SOFT_START_STICK_OUT = 4
+uint8 SOFT_START_STICK_IN = 8
+uint8 soft_start
+float64 rise_rate
 # Even the gentlest braking is predicted to unload an edge: no safe stop exists; the limits
 # and brake_rate are the least harmful ones found.
 bool no_safe_stop

@@ -40,6 +40,10 @@ float64 command
 float64 brake_rate
 # The rollout passed the admissibility test (margin kept, no edge unloading).
 bool admissible
+# KIND_LIMIT: the soft start of this direction (1/s): the rise towards `command` was rolled
+# out at no more than this per second, as the limiter is then to take it (a step start was
+# predicted to unload an edge); 0 = a rise is taken at once.
+float64 rise_rate
 
 # Smallest load-transfer margin over the rollout ([0, 1]).
 float64 min_margin

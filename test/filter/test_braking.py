@@ -4,12 +4,15 @@ limiter produces when it steps at its command rate (the same profile by construc
 
 from __future__ import annotations
 
+import math
+
 from hypothesis import given, settings
 from hypothesis import strategies as st
 import numpy as np
 import pytest
 
 from tipover_monitor.monitor import braking as BR
+from tipover_monitor.monitor.codes import SOFT_START_ALL
 from tipover_monitor.monitor.limiter import CommandLimiter, LimiterConfig
 from tipover_monitor.monitor.limits import Limits
 
@@ -20,16 +23,18 @@ def table_at(ut: np.ndarray, uv: np.ndarray, t: float) -> np.ndarray:
     return np.array([np.interp(t, ut, uv[:, a]) for a in (0, 1)])
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=200, deadline=None)
 @given(st.tuples(command, command), st.tuples(st.floats(0.0, 1.0), st.floats(0.0, 1.0)),
-       st.floats(0.02, 0.3), st.sampled_from([0.5, 1.0, 2.0, 4.0, 8.0]))
-def test_candidate_table_is_the_limiter_stepping_the_profile(u0, frac, hold, rate):
+       st.floats(0.02, 0.3), st.sampled_from([0.5, 1.0, 2.0, 4.0, 8.0]), st.booleans())
+def test_candidate_table_is_the_limiter_stepping_the_profile(u0, frac, hold, rate, soft):
     """The limiter with the candidate as its limit until ``hold``, then a limit of zero,
-    stepping every 1 ms from u0, follows the table (after its first step)."""
+    stepping every 1 ms from u0, follows the table (after its first step): its cuts, its
+    braking, and (``soft``) the soft start of its rises in every direction."""
     u0 = np.array(u0)
     cand = np.clip(2.0 * np.array(frac) - 1.0, -1, 1)       # any direction: reversals too
     ut, uv = np.zeros(BR.N_PTS), np.zeros((BR.N_PTS, 2))
-    t_rest = BR.candidate_table(u0, cand, hold, rate, ut, uv)
+    rise = BR.RISE_RATE if soft else math.inf
+    t_rest = BR.candidate_table(u0, cand, hold, rate, ut, uv, rise)
     assert np.all(np.diff(ut) > 0)
     lim = CommandLimiter(LimiterConfig(cut_rate=1.0))
     dt = 1e-3
@@ -42,11 +47,12 @@ def test_candidate_table_is_the_limiter_stepping_the_profile(u0, frac, hold, rat
         t = k * dt
         c = cand if t <= hold else np.zeros(2)
         box = Limits([min(0.0, c[0]), min(0.0, c[1])], [max(0.0, c[0]), max(0.0, c[1])],
-                     brake_rate=rate)
+                     brake_rate=rate, soft_start=SOFT_START_ALL if soft else 0,
+                     rise_rate=BR.RISE_RATE)
         lim.on_limits(box, None, t)
         applied = np.array(lim.apply((float(raw[0]), float(raw[1])), t)[0])
         worst = max(worst, float(np.abs(applied - table_at(ut, uv, t)).max()))
-    assert worst <= rate * dt + 1e-9
+    assert worst <= (rate + (rise if soft else 0.0)) * dt + 1e-9   # a step's lag at the turn
     assert np.all(applied == 0.0)                           # at rest by t_rest
 
 
@@ -75,3 +81,44 @@ def test_candidate_above_the_command_is_taken_at_once_then_braked():
     assert table_at(ut, uv, 0.0)[0] == pytest.approx(0.6)
     assert table_at(ut, uv, 0.1)[0] == pytest.approx(0.6)
     assert table_at(ut, uv, 0.25)[0] == pytest.approx(0.3)
+    # soft: the rise from 0.2 for the hold, then braked from where it got
+    t_rest = BR.candidate_table(np.array([0.2, 0.0]), np.array([0.6, 0.0]), 0.1, 2.0, ut, uv,
+                                BR.RISE_RATE)
+    top = 0.2 + 0.1 * BR.RISE_RATE
+    assert table_at(ut, uv, 0.1)[0] == pytest.approx(top)
+    assert t_rest == pytest.approx(0.1 + top / 2.0)
+
+@given(st.floats(-1, 1), st.floats(-1, 1), st.floats(0.0, 0.5), st.floats(0.0, 0.5))
+def test_brake_step_rises_at_most_max_rise(applied, target, step, rise):
+    out = BR.brake_step(applied, target, step, rise)
+    if BR.rises(applied, target):
+        assert abs(out - applied) <= rise + 1e-12
+        assert min(applied, target) - 1e-12 <= out <= max(applied, target) + 1e-12
+    else:
+        assert out == BR.brake_step(applied, target, step)
+
+
+@given(st.floats(-1, 1), st.floats(-1, 1), st.floats(0.0, 0.5))
+def test_soft_start_limits_only_the_rise_beyond_what_was_applied(applied, out, rise):
+    got = BR.soft_start(applied, out, rise)
+    base = applied if applied * out > 0.0 else 0.0
+    if abs(out) <= abs(base):
+        assert got == out                       # a fall (or no change) is left alone
+    else:
+        assert abs(got - base) <= rise + 1e-12  # the rise from what was applied (0 after a
+        assert got * out >= 0.0                 # reversal), towards out and not past it
+        assert abs(got) <= abs(out) + 1e-12
+
+
+def test_a_soft_start_ramps_at_its_rate_then_brakes():
+    ut, uv = np.zeros(BR.N_PTS), np.zeros((BR.N_PTS, 2))
+    BR.candidate_table(np.zeros(2), np.array([0.0, -0.5]), 0.5, 2.0, ut, uv, BR.RISE_RATE)
+    assert table_at(ut, uv, 0.2)[1] == pytest.approx(-0.2 * BR.RISE_RATE)
+    assert table_at(ut, uv, 0.5)[1] == pytest.approx(-0.5 * BR.RISE_RATE)   # then braked
+    assert table_at(ut, uv, 0.5 + 0.25 * BR.RISE_RATE / 2.0)[1] == pytest.approx(
+        -0.25 * BR.RISE_RATE)
+    BR.candidate_table(np.array([0.0, 0.3]), np.array([0.0, -0.5]), 2.0, 2.0, ut, uv, 0.5)
+    assert table_at(ut, uv, 0.01)[1] == pytest.approx(-0.005)  # reversed: from zero, soft
+    assert table_at(ut, uv, 1.5)[1] == pytest.approx(-0.5)     # reached before the hold ends
+    BR.candidate_table(np.zeros(2), np.array([0.0, -0.5]), 0.5, 2.0, ut, uv)
+    assert table_at(ut, uv, 0.01)[1] == pytest.approx(-0.5)    # no soft start: at once

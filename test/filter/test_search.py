@@ -256,3 +256,43 @@ def test_a_restoring_direction_never_falls_below_the_floor():
         res = LS.search([pred], x, u, True, HOLD, replace(CFG, restore_floor=floor))
         back = [d for d in res.limits if d.direction != np.sign(u[d.actuator])]
         assert len(back) == 2 and all(abs(d.command) >= floor for d in back), floor
+
+
+def test_a_restoring_start_that_lifts_as_a_step_is_made_a_soft_start():
+    """7 t held at q4 0.6, q5 -1.85 (standing at a margin of 0.085): a step stick-in to the
+    floor (0.25), held and braked, unloads the rear edge (the reaction of accelerating the
+    load); the search then tries the same starts as soft starts, marks the direction, and its
+    candidate (the rise at ``RISE_RATE`` during the hold, then braked) is admissible by an
+    independent rollout of that profile. The boom's restoring direction here (up) passes as a
+    step or as a soft start, and the worsening directions are steps as before."""
+    from tipover_monitor.monitor import braking as BR
+
+    m = load_machine(payload=7000.0)
+    x = rest_state(m, 0.6, -1.85)
+    pred = Predictor(m, horizon=3.0, dt=3e-3, sample_dt=0.05)
+    u = np.zeros(2)
+    back = LS.restoring(x, m.P, True)
+    assert back[1] == -1                                   # stick in restores
+    step = np.array([0.0, -CFG.restore_floor])
+    m_step, tu_step = independent(pred, x, u, step, 1.0, HOLD, HOLD + 1.5)
+    assert math.isfinite(tu_step)                          # the step to the floor unloads
+    res = LS.search([pred], x, u, True, HOLD, CFG)
+    stick_in = next(d for d in res.limits if d.actuator == 1 and d.direction == -1)
+    assert stick_in.rise == BR.RISE_RATE and stick_in.candidate.admissible
+    assert abs(stick_in.command) >= CFG.restore_floor
+    # the candidate written out: rising at RISE_RATE until the hold, then braked
+    v_hold = min(abs(stick_in.command), BR.RISE_RATE * HOLD)
+    t = np.arange(0.0, HOLD + v_hold / res.brake_rate + CFG.settle_time, 1e-3)
+    uv = np.zeros((t.size, 2))
+    uv[:, 1] = -np.where(t <= HOLD, np.minimum(BR.RISE_RATE * t, v_hold),
+                         np.maximum(v_hold - res.brake_rate * (t - HOLD), 0.0))
+    n = int(round(t[-1] / pred.dt))
+    s = np.empty(IN.N_SUMMARY)
+    IN.rollout(np.ascontiguousarray(x), 0.0, t, uv, pred.dt, n, n, m.P, np.empty((2, N_X)),
+               np.empty((2, N_AUX)), s)
+    assert not math.isfinite(s[IN.S_T_UNLOAD]) and s[IN.S_MIN_MARGIN] >= CFG.safe_margin - 0.01
+    worsening = [d for d in res.limits if d.direction != back[d.actuator]]
+    assert worsening and all(math.isinf(d.rise) for d in worsening)
+    entries = LS.search_entries(res, u)
+    marked = [(w.actuator, w.direction) for w in entries if w.rise_rate > 0]
+    assert (1, -1) in marked and all(d == back[a] for a, d in marked)

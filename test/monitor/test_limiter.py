@@ -173,3 +173,56 @@ def test_soft_stop_output_never_beyond_what_was_applied_nor_faster_than_the_rate
                 assert abs(o - p) <= rate * dt + 1e-9
                 assert min(p, raw) - 1e-12 <= o <= max(p, raw) + 1e-12
         prev = out
+
+
+def test_soft_start_ramps_only_the_marked_direction():
+    """Stick-in marked for the soft start at 0.5/s (free bounds): a full stick-in from rest
+    rises at 0.5/s, a stick-out and the boom rise at once; a reversal from stick-out to
+    stick-in drops to zero at once (the operator's fall) and rises from there at the rate."""
+    from tipover_monitor.monitor.codes import SOFT_START_STICK_IN
+
+    lim = CommandLimiter(LimiterConfig())
+    m = msg(level=DANGER)
+    m.soft_start, m.rise_rate = SOFT_START_STICK_IN, 0.5
+    feed(lim, m, 0.0)
+    lim.apply((0.0, 0.0), 0.0)
+    outs = [lim.apply((1.0, -1.0), 0.1 * k)[0] for k in range(1, 5)]
+    assert [o[0] for o in outs] == [1.0] * 4                        # boom: not marked
+    assert [o[1] for o in outs] == pytest.approx([-0.05, -0.1, -0.15, -0.2])
+    lim = CommandLimiter(LimiterConfig())
+    feed(lim, m, 0.0)
+    lim.apply((0.0, 0.0), 0.0)
+    assert lim.apply((0.0, 0.8), 0.1)[0][1] == 0.8                  # stick out: at once
+    assert lim.apply((0.0, -1.0), 0.2)[0][1] == pytest.approx(-0.05)   # reversed: from 0
+
+
+@pytest.mark.parametrize('bits, rate, what', [(16, 0.5, 'soft_start'), (255, 0.5, 'soft_start'),
+                                              (1, math.nan, 'rise_rate'),
+                                              (1, -1.0, 'rise_rate')])
+def test_soft_start_contract(bits, rate, what):
+    m = msg(level=DANGER)
+    m.soft_start, m.rise_rate = bits, rate
+    assert what in limits_problem(m)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.tuples(command, command, st.floats(0.0, 0.1)), min_size=1, max_size=40),
+       st.integers(0, 15), st.floats(0.1, 5.0))
+def test_soft_start_never_exceeds_nor_reverses_and_rises_at_most_at_its_rate(steps, bits, rate):
+    from tipover_monitor.monitor.codes import soft_start_bit
+
+    lim = CommandLimiter(LimiterConfig())
+    m = msg(level=DANGER)
+    m.soft_start, m.rise_rate = bits, rate
+    t, prev = 0.0, (0.0, 0.0)
+    for ub, us, dt in steps:
+        t += dt
+        feed(lim, m, t)
+        out, _ = lim.apply((ub, us), t)
+        for a, raw in enumerate((ub, us)):
+            o, p = out[a], prev[a]
+            assert min(0.0, raw) - 1e-12 <= o <= max(0.0, raw) + 1e-12   # never beyond raw
+            base = p if p * o > 0.0 else 0.0
+            if abs(o) > abs(base) + 1e-12 and bits & soft_start_bit(a, o):
+                assert abs(o) - abs(base) <= rate * dt + 1e-9             # a soft rise
+        prev = out

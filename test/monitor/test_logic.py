@@ -164,3 +164,23 @@ def test_stamp_round_trip():
     st = CS.seconds_to_stamp(12.25, NS(sec=0, nanosec=0))
     assert (st.sec, st.nanosec) == (12, 250_000_000)
     assert CS.stamp_to_seconds(st) == pytest.approx(12.25)
+
+
+def test_limits_carry_the_soft_start_of_the_marked_directions():
+    """A LIMIT entry with a rise rate marks its direction for the soft start, free bound or
+    not; the reason says so; the tracker passes the marks on with the latest target."""
+    from tipover_monitor.monitor.codes import SOFT_START_BOOM_UP, SOFT_START_STICK_IN, WHATIF_LIMIT
+    from tipover_monitor.monitor.outcomes import WhatIfResult
+
+    soft_in = WhatIfResult(1, -1, math.nan, 0.1, NAN, WHATIF_LIMIT, -1.0, 2.0, True, 0.5)
+    soft_up = WhatIfResult(0, 1, math.nan, 0.1, NAN, WHATIF_LIMIT, 0.25, 2.0, False, 0.5)
+    lim = LM.target_limits([soft_in, soft_up, _limit(0, -1, -0.4)])
+    assert lim.soft_start == SOFT_START_STICK_IN | SOFT_START_BOOM_UP and lim.rise_rate == 0.5
+    assert lim.lo[1] == -1.0 and 'soft start' in lim.reasons[1]       # free, but soft
+    assert lim.hi[0] == 0.25 and 'soft start' in lim.reasons[0]
+    assert lim.shapes_rise(1, -0.3) and not lim.shapes_rise(1, 0.3)
+    assert not LM.target_limits([_limit(0, -1, -0.4)]).soft_start
+    tr = LM.LimitTracker(LM.LimitConfig())
+    cur = tr.update(lim, 0.0)
+    assert cur.soft_start == lim.soft_start and 'soft start' in cur.reasons[1]
+    assert tr.update(LM.target_limits([]), 0.1).soft_start == 0

@@ -18,7 +18,7 @@ from tipover_monitor.conversions.stamps import (
     stamp_to_ns,
     stamp_to_seconds,
 )
-from tipover_monitor.monitor.codes import level_known
+from tipover_monitor.monitor.codes import SOFT_START_ALL, level_known
 from tipover_monitor.monitor.limits import Limits
 from tipover_monitor.monitor.outcomes import (
     EstimateOutcome,
@@ -61,6 +61,7 @@ def fill_prediction(msg: Any, out: PredictionOutcome, frame_id: str,
         wm.actuator, wm.direction, wm.scale = int(w.actuator), int(w.direction), float(w.scale)
         wm.command, wm.brake_rate = float(w.command), float(w.brake_rate)
         wm.admissible = bool(w.admissible)
+        wm.rise_rate = float(w.rise_rate)
         wm.min_margin = float(w.min_margin)
         wm.unload_predicted = bool(w.unload_predicted)
         wm.time_to_unload = float(w.time_to_unload)
@@ -93,7 +94,8 @@ def prediction_from_msg(msg: Any) -> PredictionOutcome:
         support_front=float(msg.support_front),
         what_ifs=[WhatIfResult(int(w.actuator), int(w.direction), float(w.scale),
                                float(w.min_margin), float(w.time_to_unload), int(w.kind),
-                               float(w.command), float(w.brake_rate), bool(w.admissible))
+                               float(w.command), float(w.brake_rate), bool(w.admissible),
+                               float(getattr(w, 'rise_rate', 0.0)))
                   for w in msg.what_ifs])
 
 
@@ -126,6 +128,7 @@ def fill_limits(msg: Any, r: RiskOutcome, frame_id: str) -> Any:
     msg.brake_rate = float(lim.brake_rate)
     msg.soft_stop, msg.no_safe_stop = bool(lim.soft_stop), bool(lim.no_safe_stop)
     msg.soft_stop_rate = float(lim.soft_stop_rate)
+    msg.soft_start, msg.rise_rate = int(lim.soft_start), float(lim.rise_rate)
     msg.level = int(r.level)
     return msg
 
@@ -139,10 +142,13 @@ def limits_problem(msg: Any) -> str | None:
             return f'{axis} limits [{lo}, {hi}] not finite'
         if not -1.0 <= lo <= 0.0 <= hi <= 1.0:
             return f'{axis} limits [{lo}, {hi}] break -1 <= min <= 0 <= max <= 1'
-    for name in ('brake_rate', 'soft_stop_rate'):
+    for name in ('brake_rate', 'soft_stop_rate', 'rise_rate'):
         rate = float(getattr(msg, name, 0.0))
         if not (math.isfinite(rate) and rate >= 0.0):
             return f'{name} {rate} is not a finite rate >= 0'
+    bits = int(getattr(msg, 'soft_start', 0))
+    if not 0 <= bits <= SOFT_START_ALL:
+        return f'soft_start {bits} has bits beyond SOFT_START_* ({SOFT_START_ALL})'
     if not level_known(int(msg.level)):
         return f'level {int(msg.level)} is not a known risk (STALE/UNKNOWN or invalid)'
     return None
@@ -156,7 +162,9 @@ def limits_from_msg(msg: Any) -> Limits:
                   brake_rate=float(getattr(msg, 'brake_rate', 0.0)),
                   soft_stop=bool(getattr(msg, 'soft_stop', False)),
                   no_safe_stop=bool(getattr(msg, 'no_safe_stop', False)),
-                  soft_stop_rate=float(getattr(msg, 'soft_stop_rate', 0.0)))
+                  soft_stop_rate=float(getattr(msg, 'soft_stop_rate', 0.0)),
+                  soft_start=int(getattr(msg, 'soft_start', 0)),
+                  rise_rate=float(getattr(msg, 'rise_rate', 0.0)))
 
 
 def fill_state_estimate(msg: Any, e: EstimateOutcome, frame_id: str) -> Any:

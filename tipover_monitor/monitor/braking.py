@@ -13,13 +13,22 @@ with a load-sensing pump), the gentlest stop of a given duration; ``rate`` trade
 deceleration transient (fast: the arm's inertia rocks the base, a tip-over cause of its own)
 against the travel before rest (slow: the arm goes on towards the static limit).
 
+**Soft start.** Near the limit the start of a motion is a tip-over cause as much as its stop:
+a step to a quarter of full command of a restoring stick-in or boom-up of a heavy load lifts
+the rear edge of a machine standing at a margin of 0.08 by 5-100 mm on the model (the reaction
+of accelerating the load), where the same start ramped at 0.25-0.5/s lifts it by a fraction of
+that or not at all. Where the limit search finds every step start of a direction inadmissible
+it tries the same starts as a soft start (a rise at no more than :data:`RISE_RATE`, from rest,
+from a smaller command of the same sign or from zero after a reversal), and marks the
+direction (``CommandLimits.soft_start``, ``rise_rate``) so that the limiter takes the rise so.
+
 :func:`brake_step` is the limiter's step (``monitor/limiter.py`` calls it at each operator
 command); :func:`candidate_table` is the same profile as the piecewise-linear command table
 (``model/integrator.command_at``) of a candidate: from the applied command ``u_now``, the
 candidate ``c`` (reached at ``rate`` if lower, at once if higher or reversed) held until
 ``hold`` s (the next cycle can act), then braked to rest at ``rate`` (the backup
-manoeuvre). Its limit, as the limiter steps at ever smaller intervals, is the table:
-``test/filter/test_braking.py``.
+manoeuvre); with a soft start, a rise towards ``c`` at no more than its rate. Its limit, as
+the limiter steps at ever smaller intervals, is the table: ``test/filter/test_braking.py``.
 
 :func:`rollout_tables` rolls out a batch of such tables in one compiled call (GIL released),
 each to its own length and each stopped at its first unloading.
@@ -37,6 +46,7 @@ from tipover_monitor.model.rhs import N_AUX
 from tipover_monitor.model.state import N_X
 
 ABRUPT_RATE = 20.0   # 1/s: an operator releasing the joystick (full to zero in 50 ms)
+RISE_RATE = 0.5      # 1/s: the soft start (rest to a quarter of full command in 0.5 s)
 N_PTS = 8            # rows of a candidate table (breakpoints, padded)
 
 
@@ -46,49 +56,72 @@ def move(a: float, b: float, d: float) -> float:
 
 
 def rises(applied: float, target: float) -> bool:
-    """A start from rest or a rise in the same direction: not shaped."""
+    """A start from rest or a rise in the same direction (shaped only by the soft start)."""
     return applied == 0.0 or (target * applied > 0.0 and abs(target) >= abs(applied))
 
 
-def brake_step(applied: float, target: float, max_step: float) -> float:
-    """One limiter step from ``applied`` towards ``target``: a rise is taken at once, any
-    other change (a fall, a reversal: through zero) by at most ``max_step``."""
-    return target if rises(applied, target) else move(applied, target, max_step)
+def brake_step(applied: float, target: float, max_step: float,
+               max_rise: float = math.inf) -> float:
+    """One limiter step from ``applied`` towards ``target``: a fall or a reversal (through
+    zero) by at most ``max_step``; a rise by at most ``max_rise`` (the soft start; ``inf``:
+    at once)."""
+    if rises(applied, target):
+        return target if math.isinf(max_rise) else move(applied, target, max_rise)
+    return move(applied, target, max_step)
 
 
-def _value(u0: float, c: float, hold: float, rate: float, t: float) -> float:
+def soft_start(applied: float, out: float, max_rise: float) -> float:
+    """``out`` with its rise beyond what was applied (from zero after a reversal) limited to
+    ``max_rise``: the soft start of a limited direction."""
+    base = applied if applied * out > 0.0 else 0.0
+    if abs(out) <= abs(base):
+        return out
+    return move(base, out, max_rise)
+
+
+def _value(u0: float, c: float, hold: float, rate: float, rise: float, t: float) -> float:
     """One actuator's candidate command at ``t`` (s from the cycle stamp): ``u0`` moved
     towards ``c`` as the limiter moves it without a soft stop (a fall at the rate; a rise or a
     reversal, the operator's, at once: with a soft stop the limiter takes a reversal more
-    gently than this), until ``hold``; then braked to zero at the rate."""
-    v = c if rises(u0, c) or c * u0 < 0.0 else move(u0, c, rate * min(t, hold))
+    gently than this; with a soft start, ``rise`` finite, the rise beyond ``u0`` (from zero
+    after a reversal) at that rate), until ``hold``; then braked to zero at the rate."""
+    th = min(t, hold)
+    if rises(u0, c) or c * u0 < 0.0:
+        v = c if math.isinf(rise) else soft_start(u0, c, rise * th)
+    else:
+        v = move(u0, c, rate * th)
     return v if t <= hold else move(v, 0.0, rate * (t - hold))
 
 
-def _breaks(u0: float, c: float, hold: float, rate: float) -> list[float]:
+def _breaks(u0: float, c: float, hold: float, rate: float, rise: float) -> list[float]:
     """Times where one actuator's candidate profile (:func:`_value`) changes slope."""
     out = [hold]
-    if c * u0 >= 0.0 and not rises(u0, c) and abs(c - u0) / rate < hold:
+    if rises(u0, c) or c * u0 < 0.0:
+        base = u0 if u0 * c > 0.0 else 0.0
+        if not math.isinf(rise) and abs(c) > abs(base) and abs(c - base) / rise < hold:
+            out.insert(0, abs(c - base) / rise)
+    elif abs(c - u0) / rate < hold:
         out.insert(0, abs(c - u0) / rate)
-    out.append(hold + abs(_value(u0, c, hold, rate, hold)) / rate)
+    out.append(hold + abs(_value(u0, c, hold, rate, rise, hold)) / rate)
     return out
 
 
 def candidate_table(u_now: np.ndarray, cand: np.ndarray, hold: float, rate: float,
-                    ut: np.ndarray, uv: np.ndarray) -> float:
+                    ut: np.ndarray, uv: np.ndarray, rise: float = math.inf) -> float:
     """Fill ``ut`` (N_PTS,) and ``uv`` (N_PTS, 2) with the candidate's command table; returns
-    the time (s) the command is back to zero."""
+    the time (s) the command is back to zero. ``rise``: the soft start of the candidate's
+    rising components (1/s; ``inf``: they rise at once)."""
     ts = {0.0}
     for a in (0, 1):
-        ts.update(_breaks(float(u_now[a]), float(cand[a]), hold, rate))
+        ts.update(_breaks(float(u_now[a]), float(cand[a]), hold, rate, rise))
     times = sorted(t for t in ts if t >= 0.0)
     t_rest = times[-1]
     while len(times) < N_PTS:
         times.append(times[-1] + 1.0)
     for i, t in enumerate(times[:N_PTS]):
         ut[i] = t
-        uv[i, 0] = _value(float(u_now[0]), float(cand[0]), hold, rate, t)
-        uv[i, 1] = _value(float(u_now[1]), float(cand[1]), hold, rate, t)
+        uv[i, 0] = _value(float(u_now[0]), float(cand[0]), hold, rate, rise, t)
+        uv[i, 1] = _value(float(u_now[1]), float(cand[1]), hold, rate, rise, t)
     return t_rest
 
 

@@ -23,12 +23,12 @@ operator keeps control. If no rate gives an admissible stop there is *no safe st
 least harmful rate is used for both and the result is flagged.
 
 **Which directions.** A moving actuator whose commanded direction brings the centre of mass
-towards the tipping edge of the edge at risk (the static margin of the pose,
-``integrator.horizontal_margins``) is *worsening*, and searched as below. The other direction
-of each actuator *restores* stability: it is never cut below ``restore_floor``, so the
-operator can always move back (EN 13000's deadlock release), and it is free where a
-full-speed move back (held, then braked) is admissible; else capped at the largest of half
-speed, the move back in progress and the floor that is admissible (the floor if none is).
+towards the tipping edge of the edge at risk (``monitor/directions.py``) is *worsening*,
+and searched as below. The other direction of each actuator *restores* stability: it is never
+cut below ``restore_floor``, so the operator can always move back (EN 13000's deadlock
+release), and it is free where a full-speed move back (held, then braked) is admissible;
+else capped at the largest of half speed, the move back in progress and the floor that is
+admissible (the floor if none is).
 (A fast move back is not harmless here: starting and stopping a full-speed stick-in or
 boom-up of a heavy load can lift the rear edge itself.)
 
@@ -37,6 +37,13 @@ at rest, the actuator still, or moving back) is limited to the largest admissibl
 half, a quarter, a tenth of full command from the command in force; held, then braked; 0 if
 none), so a limit does not spring open because the arm has stopped, and a reversal from a
 move back towards the edge is never free.
+
+**Soft start.** A restoring direction none of whose starts (held, then braked) is admissible
+as a step is tried again with each start taken as a soft start (a rise at no more than
+``braking.RISE_RATE``, the limiter's then); the largest admissible one is its limit and the
+direction is marked for the soft start (``DirectionLimit.rise``): a step to the floor lifts
+an overloaded machine's rear edge where the same start ramped does not. If none passes, the
+floor with the soft start (the gentler of the two).
 
 **Search.** Along the ray of the worsening components of the applied command (the restoring
 ones held as they are), scaled from 0 to full stick: a grid in one compiled batch (every
@@ -57,14 +64,12 @@ from tipover_monitor.model import integrator as IN
 from tipover_monitor.model.errors import ModelDivergence
 from tipover_monitor.monitor import braking as BR
 from tipover_monitor.monitor.codes import WHATIF_BRAKE, WHATIF_LIMIT, WHATIF_STOP
+from tipover_monitor.monitor.directions import MOVING, restoring, worsening
 from tipover_monitor.monitor.outcomes import WhatIfResult
 from tipover_monitor.settings.schema import Settings, setting
 
-MOVING = 1e-3          # |u| above this counts as a commanded motion
-VALVE_SIGN = (1.0, 1.0)  # a positive valve command raises q4 (boom up) / q5 (stick out)
 GRID = (1.0, 0.75, 0.5, 0.25, 0.0)   # fractions of full stick along the ray
 REST_FRACTIONS = (1.0, 0.5, 0.25, 0.1)   # starts from rest tried, of full stick
-STATIC_STEP = 0.01     # rad: finite difference of the static margin
 
 
 @dataclass(frozen=True)
@@ -144,6 +149,7 @@ class DirectionLimit:
     direction: int             # +1 / -1
     command: float             # the largest admissible command (signed); +-1 = free
     candidate: Candidate | None   # the rollout behind it (None: free without a test)
+    rise: float = math.inf     # the soft start of a rise in this direction (1/s; inf: none)
 
 
 @dataclass
@@ -176,13 +182,15 @@ class _Batch:
         self.count = 0
 
     def run(self, u_now: np.ndarray, cands: list[np.ndarray], hold: float,
-            rates: list[float]) -> list[Candidate]:
+            rates: list[float], rises: list[float] | None = None) -> list[Candidate]:
+        """``rises``: per candidate its soft start (1/s; ``inf``, the default: rises at once)."""
         n = len(cands)
         uts = np.empty((n, BR.N_PTS))
         uvs = np.empty((n, BR.N_PTS, 2))
         steps = np.empty(n, np.int64)
-        for i, (c, r) in enumerate(zip(cands, rates, strict=True)):
-            t_rest = BR.candidate_table(u_now, c, hold, r, uts[i], uvs[i])
+        rises = [math.inf] * n if rises is None else rises
+        for i, (c, r, q) in enumerate(zip(cands, rates, rises, strict=True)):
+            t_rest = BR.candidate_table(u_now, c, hold, r, uts[i], uvs[i], q)
             t_end = min(self.cfg.max_rollout, t_rest + self.cfg.settle_time)
             steps[i] = int(math.ceil(t_end / self.dt))
         n_m = len(self.models)
@@ -214,14 +222,14 @@ class _Batch:
         return worst
 
     def first(self, u_now: np.ndarray, cands: list[np.ndarray], hold: float,
-              rates: list[float]) -> list[Candidate]:
+              rates: list[float], rises: list[float] | None = None) -> list[Candidate]:
         """The candidates (listed largest first) rolled out one at a time up to and including
         the first admissible one: the largest admissible, as if all were rolled out (the ones
         after it, admissible or not, change nothing), without the long rollouts of the smaller
         candidates that would pass too. Returns those rolled out."""
         out: list[Candidate] = []
-        for c, r in zip(cands, rates, strict=True):
-            out += self.run(u_now, [c], hold, [r])
+        for c, r, q in zip(cands, rates, rises or [math.inf] * len(cands), strict=True):
+            out += self.run(u_now, [c], hold, [r], [q])
             if out[-1].admissible:
                 break
         return out
@@ -230,27 +238,6 @@ class _Batch:
         """One member's summary admits its candidate (no unload or overturn, the margin)."""
         return bool(not math.isfinite(s[IN.S_T_UNLOAD]) and s[IN.S_STATUS] !=
                     IN.STATUS_OVERTURNED and s[IN.S_MIN_MARGIN] >= self.cfg.safe_margin)
-
-
-def restoring(x0: np.ndarray, P: np.ndarray, rear_at_risk: bool) -> tuple[int, int]:
-    """Per actuator, the command direction (+1 / -1) that moves the CoM away from the tipping
-    edge (the static margin about the edge that stays on the ground rises)."""
-    pts = np.empty((7, 2))
-    side = 1 if rear_at_risk else 0     # rear lifts -> tips about the front edge
-    base = IN.horizontal_margins(x0, P, pts)[side]
-    out = []
-    for a in (0, 1):
-        x = x0.copy()
-        x[3 + a] += STATIC_STEP
-        up = IN.horizontal_margins(x, P, pts)[side] >= base
-        out.append(int(VALVE_SIGN[a]) if up else -int(VALVE_SIGN[a]))
-    return out[0], out[1]
-
-
-def worsening(x0: np.ndarray, u: np.ndarray, P: np.ndarray, rear_at_risk: bool) -> list[bool]:
-    """Per actuator: it is moving, in the direction that is not the restoring one."""
-    back = restoring(x0, P, rear_at_risk)
-    return [abs(u[a]) > MOVING and (1 if u[a] > 0 else -1) != back[a] for a in (0, 1)]
 
 
 def search(models: list[Any], x0: np.ndarray, u_now: np.ndarray, rear_at_risk: bool,
@@ -360,9 +347,14 @@ def _restoring_limits(batch: _Batch, res: SearchResult, u_now: np.ndarray,
             c[a] = back[a] * f
             cands.append(c)
         tested = batch.first(u_now, cands, hold, [rate] * len(cands))
+        rise = math.inf
+        if not tested[-1].admissible:       # no step start: the same starts, soft
+            soft = batch.first(u_now, cands, hold, [rate] * len(cands),
+                               [BR.RISE_RATE] * len(cands))
+            tested, rise = soft, BR.RISE_RATE
         # the first admissible, else the floor (the last) all the same
         f = fracs[len(tested) - 1]
-        res.limits.append(DirectionLimit(a, back[a], back[a] * f, tested[-1]))
+        res.limits.append(DirectionLimit(a, back[a], back[a] * f, tested[-1], rise))
 
 
 def search_entries(res: SearchResult, u: np.ndarray) -> list[WhatIfResult]:
@@ -382,5 +374,7 @@ def search_entries(res: SearchResult, u: np.ndarray) -> list[WhatIfResult]:
         out.append(WhatIfResult(
             d.actuator, d.direction, d.command / held if abs(held) > MOVING else math.nan,
             c.min_margin if c else math.nan, c.t_unload if c else math.nan, WHATIF_LIMIT,
-            d.command, res.brake_rate, c.admissible if c else True))
+            d.command, res.brake_rate, c.admissible if c else True,
+            d.rise if math.isfinite(d.rise) else 0.0))
     return out
+

@@ -9,6 +9,9 @@
   assumed): a limit that cuts a command that was flowing does not snap the spool shut; the
   applied value falls towards the limit at no more than the limits' ``brake_rate`` per second
   (``cut_rate`` where the limits give none).
+* Soft start (``braking.soft_start``): in each direction the limits mark (``soft_start``), a
+  rise of the command (from rest, or from zero after a reversal) is taken at no more than the
+  limits' ``rise_rate`` per second, as the predictor's rollouts assumed there.
 * Outside a soft stop the output never exceeds or reverses the operator's command: per
   actuator it lies between 0 and the operator's value.
 * Soft stop: where the predictor found the operator's abrupt stop of the motion now unsafe
@@ -24,7 +27,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 import math
 
-from tipover_monitor.monitor.braking import brake_step
+from tipover_monitor.monitor.braking import brake_step, soft_start
 from tipover_monitor.monitor.limits import FAIL_SAFE, Limits, intersect_fail_safe
 from tipover_monitor.settings.schema import Settings, setting
 
@@ -50,19 +53,24 @@ class LimiterConfig(Settings):
 
 
 def soft_limit(applied: float, target: float, raw: float, max_cut: float,
-               shape_stop: bool = False) -> float:
+               shape_stop: bool = False, max_rise: float = math.inf) -> float:
     """The command to send: ``target`` (the operator command clipped to the limits), except
     that when the limit cuts a command that was flowing (same sign as the operator's), it
-    falls towards ``target`` by at most ``max_cut`` per call (:func:`braking.brake_step`).
-    Never beyond the operator's ``raw`` nor of the other sign, unless ``shape_stop``: then
-    every fall (the operator's own too) is taken at ``max_cut`` per call."""
+    falls towards ``target`` by at most ``max_cut`` per call (:func:`braking.brake_step`),
+    and a rise beyond what was applied is taken at no more than ``max_rise`` per call (the
+    soft start; ``inf``: at once). Never beyond the operator's ``raw`` nor of the other sign,
+    unless ``shape_stop``: then every fall (the operator's own too) is taken at ``max_cut``
+    per call."""
     if shape_stop:
-        return brake_step(applied, target, max_cut)
+        out = brake_step(applied, target, max_cut)
+        return soft_start(applied, out, max_rise) if math.isfinite(max_rise) else out
     clipped = abs(target - raw) > 1e-12
     if not clipped or abs(target) >= abs(applied) or raw * applied <= 0.0:
         out = target
     else:
         out = brake_step(applied, target, max_cut)
+    if math.isfinite(max_rise):
+        out = soft_start(applied, out, max_rise)
     # between 0 and raw: the limiter only ever takes motion away
     return min(max(out, min(0.0, raw)), max(0.0, raw))
 
@@ -108,7 +116,8 @@ class CommandLimiter:
         shape = self.cfg.soft_stop and lim.soft_stop
         soft = lim.soft_stop_rate if lim.soft_stop_rate > 0.0 else rate
         out = tuple(soft_limit(self.applied[a], target[a], raw[a],
-                               (rate if abs(target[a] - raw[a]) > 1e-12 else soft) * dt, shape)
+                               (rate if abs(target[a] - raw[a]) > 1e-12 else soft) * dt, shape,
+                               lim.rise_rate * dt if lim.shapes_rise(a, target[a]) else math.inf)
                     for a in (0, 1))
         self.applied = [out[0], out[1]]
         return (out[0], out[1]), lim

@@ -7,7 +7,8 @@ largest admissible command (a ``WHATIF_LIMIT`` entry: held until the next cycle 
 braked at the braking profile's rate, the machine keeps its margin), the braking profile
 (``WHATIF_BRAKE``: its rate, and whether any safe stop exists) and whether the operator's
 abrupt stop is safe (``WHATIF_STOP``). :func:`target_limits` turns them into :class:`Limits`;
-a direction without an entry is free.
+a direction without an entry is free. An entry with a ``rise_rate`` asks for a soft start in
+its direction (``braking.soft_start``: a step start there was predicted to unload an edge).
 
 :class:`LimitTracker` publishes a limit that tightens at once (the limiter then brings the
 command down at the braking rate, which is what the predictor assumed) and relaxes at no more
@@ -25,7 +26,7 @@ from dataclasses import dataclass, field
 import math
 from typing import Protocol
 
-from tipover_monitor.monitor.codes import WHATIF_BRAKE, WHATIF_LIMIT, WHATIF_STOP
+from tipover_monitor.monitor.codes import WHATIF_BRAKE, WHATIF_LIMIT, WHATIF_STOP, soft_start_bit
 from tipover_monitor.settings.schema import Settings, setting
 
 BOOM, STICK = 0, 1
@@ -59,6 +60,7 @@ class SearchEntry(Protocol):
     admissible: bool
     min_margin: float
     time_to_unload: float
+    rise_rate: float
 
 
 @dataclass
@@ -70,13 +72,21 @@ class Limits:
     soft_stop: bool = False          # shape the operator's stops at soft_stop_rate
     no_safe_stop: bool = False       # no braking profile was found safe
     soft_stop_rate: float = 0.0      # 1/s; 0: not given (brake_rate)
+    soft_start: int = 0              # SOFT_START_* bits: directions whose rises are shaped
+    rise_rate: float = 0.0           # 1/s: their soft start; 0: not given (at once)
 
     def clip(self, u: tuple[float, float]) -> tuple[float, float]:
         return (min(max(u[0], self.lo[0]), self.hi[0]), min(max(u[1], self.lo[1]), self.hi[1]))
 
+    def shapes_rise(self, actuator: int, value: float) -> bool:
+        """A rise of ``actuator``'s command towards ``value`` is to be a soft start."""
+        return (value != 0.0 and self.rise_rate > 0.0
+                and bool(self.soft_start & soft_start_bit(actuator, value)))
+
     def copy(self) -> Limits:
         return Limits(list(self.lo), list(self.hi), list(self.reasons), self.brake_rate,
-                      self.soft_stop, self.no_safe_stop, self.soft_stop_rate)
+                      self.soft_stop, self.no_safe_stop, self.soft_stop_rate, self.soft_start,
+                      self.rise_rate)
 
 
 def target_limits(entries: Sequence[SearchEntry]) -> Limits:
@@ -94,9 +104,15 @@ def target_limits(entries: Sequence[SearchEntry]) -> Limits:
         if w.kind != WHATIF_LIMIT or w.actuator not in (BOOM, STICK) or w.direction == 0:
             continue
         a, c = w.actuator, float(w.command)
+        sign = '+' if w.direction > 0 else '-'
+        rise = float(getattr(w, 'rise_rate', 0.0))
+        if math.isfinite(rise) and rise > 0.0:
+            out.soft_start |= soft_start_bit(a, w.direction)
+            out.rise_rate = rise
+            soft = f'{NAMES[a]} {sign} soft start at {rise:g}/s'
+            out.reasons[a] = f'{out.reasons[a]}; {soft}' if out.reasons[a] else soft
         if not math.isfinite(c) or abs(c) >= 1.0:
             continue
-        sign = '+' if w.direction > 0 else '-'
         why = (f'{NAMES[a]} {sign} capped at {abs(c):.2f}: '
                + (f'beyond it no safe stop (min margin {w.min_margin:.2f})' if w.admissible
                   else 'no admissible command, least harmful'))
@@ -178,9 +194,11 @@ class LimitTracker:
             else:
                 cur.hi[a] = min(target.hi[a], cur.hi[a] + step)
             free = cur.lo[a] <= -1.0 and cur.hi[a] >= 1.0
-            cur.reasons[a] = '' if free else (target.reasons[a] or
+            soft = target.soft_start & (3 << 2 * a)       # this actuator's soft-start bits
+            cur.reasons[a] = (target.reasons[a] if soft else '') if free else (target.reasons[a] or
                                               f'{NAMES[a]}: relaxing at '
                                               f'{self.cfg.relax_rate:g}/s')
         cur.brake_rate, cur.soft_stop_rate = target.brake_rate, target.soft_stop_rate
+        cur.soft_start, cur.rise_rate = target.soft_start, target.rise_rate
         cur.soft_stop, cur.no_safe_stop = target.soft_stop, target.no_safe_stop
         return cur.copy()

@@ -26,7 +26,8 @@ class WhatIfResult:
     (``command``; +-1 free) found by the limit search, held until the next cycle can act, then
     braked at ``brake_rate``; WHATIF_STOP, the operator's abrupt stop from the command now
     (``admissible`` False: the limiter shapes it); WHATIF_BRAKE, the limiter's braking profile
-    (``brake_rate``; ``admissible`` False: no safe stop exists, the least harmful one)."""
+    (``brake_rate``; ``admissible`` False: no safe stop exists, the least harmful one). A
+    WHATIF_LIMIT's ``rise_rate`` > 0: the rise in its direction is to be a soft start."""
 
     actuator: int
     direction: int
@@ -37,6 +38,7 @@ class WhatIfResult:
     command: float = math.nan
     brake_rate: float = math.nan
     admissible: bool = False
+    rise_rate: float = 0.0         # WHATIF_LIMIT: the soft start assumed (1/s); 0: at once
 
     @property
     def unload_predicted(self) -> bool:

@@ -94,7 +94,9 @@ class LimiterNode(Node):
                 self.interventions += 1
                 shaped = abs(out[i]) > abs(raw[i]) or out[i] * raw[i] < 0.0
                 self.soft_stops += shaped
-                what = (f'soft stop at {lim.brake_rate:.2f}/s' if shaped else lim.reasons[i])
+                soft = lim.shapes_rise(i, raw[i]) and abs(out[i]) < abs(raw[i])
+                what = (f'soft stop at {lim.brake_rate:.2f}/s' if shaped else
+                        f'soft start at {lim.rise_rate:.2f}/s' if soft else lim.reasons[i])
                 self.get_logger().warning(
                     f'limiting {name}: {raw[i]:+.2f} -> {out[i]:+.2f} ({what})')
             elif not clipped and self.clipping[i]:
@@ -116,6 +118,8 @@ class LimiterNode(Node):
             'rejected_commands': self.rejected_commands,
             'brake_rate': f'{lim.brake_rate:.2f}', 'soft_stop': str(lim.soft_stop),
             'no_safe_stop': str(lim.no_safe_stop),
+            'soft_start': f'{lim.soft_start:04b} (stick in/out, boom down/up)',
+            'rise_rate': f'{lim.rise_rate:.2f}',
             'boom_limits': f'[{lim.lo[0]:+.2f}, {lim.hi[0]:+.2f}]',
             'stick_limits': f'[{lim.lo[1]:+.2f}, {lim.hi[1]:+.2f}]'}))
 
