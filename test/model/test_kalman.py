@@ -97,5 +97,5 @@ def test_write_arm_conserving_keeps_the_base_momentum(machine, q4, q5, q3, qd, q
     p_model = (M @ np.r_[x[5:8], x[8:10]])[:3]       # the model's arm rates, at the new pose
     p_got = (M @ got[5:10])[:3]
     assert np.allclose(p_got, p_model, rtol=1e-9, atol=1e-9 * np.abs(M).max())
-    if not np.array_equal(want[8:10], x[8:10]):
+    if np.abs(want[8:10] - x[8:10]).max() > 1e-6:    # (below, the change is lost in 0.5)
         assert not np.array_equal(got[5:8], x[5:8])   # the base took the difference
