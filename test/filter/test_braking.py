@@ -88,16 +88,6 @@ def test_candidate_above_the_command_is_taken_at_once_then_braked():
     assert table_at(ut, uv, 0.1)[0] == pytest.approx(top)
     assert t_rest == pytest.approx(0.1 + top / 2.0)
 
-@given(st.floats(-1, 1), st.floats(-1, 1), st.floats(0.0, 0.5), st.floats(0.0, 0.5))
-def test_brake_step_rises_at_most_max_rise(applied, target, step, rise):
-    out = BR.brake_step(applied, target, step, rise)
-    if BR.rises(applied, target):
-        assert abs(out - applied) <= rise + 1e-12
-        assert min(applied, target) - 1e-12 <= out <= max(applied, target) + 1e-12
-    else:
-        assert out == BR.brake_step(applied, target, step)
-
-
 @given(st.floats(-1, 1), st.floats(-1, 1), st.floats(0.0, 0.5))
 def test_soft_start_limits_only_the_rise_beyond_what_was_applied(applied, out, rise):
     got = BR.soft_start(applied, out, rise)

@@ -60,20 +60,22 @@ def rises(applied: float, target: float) -> bool:
     return applied == 0.0 or (target * applied > 0.0 and abs(target) >= abs(applied))
 
 
-def brake_step(applied: float, target: float, max_step: float,
-               max_rise: float = math.inf) -> float:
-    """One limiter step from ``applied`` towards ``target``: a fall or a reversal (through
-    zero) by at most ``max_step``; a rise by at most ``max_rise`` (the soft start; ``inf``:
-    at once)."""
-    if rises(applied, target):
-        return target if math.isinf(max_rise) else move(applied, target, max_rise)
-    return move(applied, target, max_step)
+def brake_step(applied: float, target: float, max_step: float) -> float:
+    """One limiter step from ``applied`` towards ``target``: a rise is taken at once, any
+    other change (a fall, a reversal: through zero) by at most ``max_step``."""
+    return target if rises(applied, target) else move(applied, target, max_step)
+
+
+def rise_base(applied: float, out: float) -> float:
+    """Where a rise towards ``out`` starts: ``applied`` in the same direction, else zero (a
+    reversal falls to zero first)."""
+    return applied if applied * out > 0.0 else 0.0
 
 
 def soft_start(applied: float, out: float, max_rise: float) -> float:
     """``out`` with its rise beyond what was applied (from zero after a reversal) limited to
-    ``max_rise``: the soft start of a limited direction."""
-    base = applied if applied * out > 0.0 else 0.0
+    ``max_rise`` (``inf``: ``out``): the soft start of a marked direction."""
+    base = rise_base(applied, out)
     if abs(out) <= abs(base):
         return out
     return move(base, out, max_rise)
@@ -97,7 +99,7 @@ def _breaks(u0: float, c: float, hold: float, rate: float, rise: float) -> list[
     """Times where one actuator's candidate profile (:func:`_value`) changes slope."""
     out = [hold]
     if rises(u0, c) or c * u0 < 0.0:
-        base = u0 if u0 * c > 0.0 else 0.0
+        base = rise_base(u0, c)
         if not math.isinf(rise) and abs(c) > abs(base) and abs(c - base) / rise < hold:
             out.insert(0, abs(c - base) / rise)
     elif abs(c - u0) / rate < hold:

@@ -49,7 +49,6 @@ __all__ = ['CAUTION', 'DANGER', 'EDGE_FRONT', 'EDGE_NAMES', 'EDGE_NONE', 'EDGE_R
            'ESTIMATE_DEGRADED', 'ESTIMATE_NO_STATE', 'ESTIMATE_OK', 'ESTIMATE_STALE',
            'LEVEL_NAMES', 'NOT_KNOWN', 'SAFE', 'SOFT_START_ALL', 'SOFT_START_BOOM_DOWN',
            'SOFT_START_BOOM_UP', 'SOFT_START_STICK_IN', 'SOFT_START_STICK_OUT', 'STALE',
-           'STATUS_FAILED', 'STATUS_NO_STATE',
-           'STATUS_OK', 'STATUS_STALE_INPUT', 'TIPPING', 'UNKNOWN', 'WARNING', 'WHATIF_BRAKE',
-           'WHATIF_HOLD', 'WHATIF_LIMIT', 'WHATIF_STOP', 'level_known', 'level_name',
-           'soft_start_bit']
+           'STATUS_FAILED', 'STATUS_NO_STATE', 'STATUS_OK', 'STATUS_STALE_INPUT', 'TIPPING',
+           'UNKNOWN', 'WARNING', 'WHATIF_BRAKE', 'WHATIF_HOLD', 'WHATIF_LIMIT', 'WHATIF_STOP',
+           'level_known', 'level_name', 'soft_start_bit']

@@ -377,4 +377,3 @@ def search_entries(res: SearchResult, u: np.ndarray) -> list[WhatIfResult]:
             d.command, res.brake_rate, c.admissible if c else True,
             d.rise if math.isfinite(d.rise) else 0.0))
     return out
-

@@ -61,16 +61,14 @@ def soft_limit(applied: float, target: float, raw: float, max_cut: float,
     soft start; ``inf``: at once). Never beyond the operator's ``raw`` nor of the other sign,
     unless ``shape_stop``: then every fall (the operator's own too) is taken at ``max_cut``
     per call."""
-    if shape_stop:
-        out = brake_step(applied, target, max_cut)
-        return soft_start(applied, out, max_rise) if math.isfinite(max_rise) else out
     clipped = abs(target - raw) > 1e-12
-    if not clipped or abs(target) >= abs(applied) or raw * applied <= 0.0:
-        out = target
-    else:
+    if shape_stop or (clipped and abs(target) < abs(applied) and raw * applied > 0.0):
         out = brake_step(applied, target, max_cut)
-    if math.isfinite(max_rise):
-        out = soft_start(applied, out, max_rise)
+    else:
+        out = target
+    out = soft_start(applied, out, max_rise)
+    if shape_stop:
+        return out
     # between 0 and raw: the limiter only ever takes motion away
     return min(max(out, min(0.0, raw)), max(0.0, raw))
 

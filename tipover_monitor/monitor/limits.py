@@ -194,10 +194,12 @@ class LimitTracker:
             else:
                 cur.hi[a] = min(target.hi[a], cur.hi[a] + step)
             free = cur.lo[a] <= -1.0 and cur.hi[a] >= 1.0
-            soft = target.soft_start & (3 << 2 * a)       # this actuator's soft-start bits
-            cur.reasons[a] = (target.reasons[a] if soft else '') if free else (target.reasons[a] or
-                                              f'{NAMES[a]}: relaxing at '
-                                              f'{self.cfg.relax_rate:g}/s')
+            if free:      # a free direction keeps only a soft start's reason
+                soft = target.soft_start & (soft_start_bit(a, 1) | soft_start_bit(a, -1))
+                cur.reasons[a] = target.reasons[a] if soft else ''
+            else:
+                cur.reasons[a] = (target.reasons[a]
+                                  or f'{NAMES[a]}: relaxing at {self.cfg.relax_rate:g}/s')
         cur.brake_rate, cur.soft_stop_rate = target.brake_rate, target.soft_stop_rate
         cur.soft_start, cur.rise_rate = target.soft_start, target.rise_rate
         cur.soft_stop, cur.no_safe_stop = target.soft_stop, target.no_safe_stop
