@@ -30,3 +30,4 @@ def test_a_sliding_machine_keeps_its_estimate_through_the_lift_off():
           f"lead {row['lead_s']} s")
     assert row['first_lift_s'] == row['first_lift_s']          # it lifts (not NaN)
     assert row['level_at_lift'] in (WARNING, DANGER, TIPPING)
+    assert row['state_losses_before_lift'] == 0

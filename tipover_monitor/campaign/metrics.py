@@ -37,6 +37,19 @@ def _rate(rows: list[dict[str, Any]]) -> dict[str, Any]:
             'trials': len(rows)}
 
 
+def _losses(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """The estimator's state losses over the trials that record them (older records do not)."""
+    rec = [r for r in rows if r.get('state_losses') is not None]
+    return {'trials_recorded': len(rec),
+            'losses': sum(r['state_losses'] for r in rec),
+            'trials_with_losses': sum(r['state_losses'] > 0 for r in rec),
+            'before_lift_off': sum(r['state_losses_before_lift'] for r in rec),
+            'trials_before_lift_off': sum(r['state_losses_before_lift'] > 0 for r in rec),
+            'skid_resets': sum(r['skid_resets'] for r in rec),
+            'ids': [r['id'] for r in sorted(rec, key=lambda r: (-r['state_losses'], r['id']))
+                    if r['state_losses'] > 0][:WORST]}
+
+
 def summarize(rows: list[dict[str, Any]], *, planned: int, partial: bool,
               throughput: dict[str, Any] | None = None) -> dict[str, Any]:
     """``summary.json`` of the finished trials' rows (see the module docstring); ``partial``:
@@ -87,6 +100,7 @@ def summarize(rows: list[dict[str, Any]], *, planned: int, partial: bool,
                           'abs_p95': percentiles([abs(r['payload_error_pct']) for r in rows
                                                   if r['payload_error_pct'] is not None],
                                                  (95,))['p95'], 'unit': '%'},
+        'state_losses': _losses(rows),
         'compute_ms': {'mean': percentiles([r['compute_mean_ms'] for r in rows], (50,))['p50'],
                        'p99': percentiles([r['compute_p99_ms'] for r in rows], (50, 95))},
         'worst': {

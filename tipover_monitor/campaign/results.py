@@ -59,6 +59,15 @@ def _pct(d: dict[str, Any], fmt: str = '.2f') -> str:
     return ' / '.join(cell(d.get(k), fmt) for k in ('p5', 'p50', 'p95'))
 
 
+def _losses_cell(s: dict[str, Any]) -> str:
+    lo = s.get('state_losses')
+    if not lo or not lo['trials_recorded']:
+        return '- (not recorded by this run)'
+    return (f'{lo["losses"]} times in {lo["trials_with_losses"]} trials; before a lift-off '
+            f'{lo["before_lift_off"]} in {lo["trials_before_lift_off"]}; '
+            f'{lo["skid_resets"]} skid rates reset instead')
+
+
 def campaign_section(r: Run) -> list[str]:
     """The figures of one campaign run as a markdown table."""
     s = r.summary
@@ -88,6 +97,7 @@ def campaign_section(r: Run) -> list[str]:
         ('... slow_safe', '-' if not slow else f'{cell(slow["per_hour"], ".0f")} /h '
          f'({slow["false_alarms"]} stretches, {slow["trials"]} trials); '
          f'{cell(slow["per_hour_margin"], ".0f")} /h against the true margin'),
+        ('estimator state lost (STALE until re-initialized)', _losses_cell(s)),
         ('throughput', f'{cell(tp.get("sim_s_per_wall_s"))} x real time, '
          f'{cell(tp.get("sim_s_per_wall_s_per_core"))} x per core ({tp.get("workers")} '
          f'worker(s), {cell(tp.get("wall_s"), ".0f")} s wall)'),

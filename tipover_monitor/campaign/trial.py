@@ -12,6 +12,9 @@ lift-off is the last instant before it that the operator's command started to ch
 less than a second before). ``false_alarms_margin`` is the stricter count of the warning
 stretches during which (to a horizon after) the *true* margin never fell below the warning
 margin either: warnings that the truth did not bear out even as "near the limit".
+``state_losses`` counts the estimator dropping its state (STALE until it re-initializes;
+``..._before_lift``: before the first lift-off, all of them in a trial without one),
+``skid_resets`` the runaway skid rates it reset to rest instead (``monitor/plausibility``).
 """
 
 from __future__ import annotations
@@ -128,6 +131,10 @@ def run_trial(trial: Trial) -> TrialResult:
         'payload_error_pct': _num(100.0 * (pay_est - plant.payload) / max(plant.payload, 1.0),
                                   2),
         'motion_delivered': _num(r.motion_delivered(), 4),
+        'state_losses': int(r.state_losses.size),
+        'state_losses_before_lift': int((r.state_losses < t_lift).sum())
+        if is_lift else int(r.state_losses.size),
+        'skid_resets': int(r.skid_resets),
     }
     k = max(1, int(round(TIMELINE_DT / float(np.median(np.diff(r.t))))))
     tl = np.column_stack([r.t, r.lift_rear, r.lift_front, margin, r.u_applied])[::k]

@@ -140,6 +140,7 @@ class ClosedLoop:
         risk_in: list[tuple[float, ...]] = []
         compute: list[float] = []
         compute_cpu: list[float] = []
+        losses: list[float] = []
         op_u = np.zeros(2)
         pred_first: float | None = None
         pred_k = 1
@@ -220,7 +221,10 @@ class ClosedLoop:
                     predict(now)
             elif kind == 'sample':
                 predictor_input(now)
+                n_lost = cycle.est.n_lost
                 cycle.add_sample(payload, now)
+                if cycle.est.n_lost > n_lost:
+                    losses.append(now)
             elif kind == 'prediction':
                 warned(self.warn.on_prediction(payload, now))
             elif kind == 'warn_timer':
@@ -249,6 +253,7 @@ class ClosedLoop:
             no_safe_stop=np.array([r[4] for r in risk], bool),
             risk_inputs=np.array(risk_in, dtype=float).reshape(-1, 7),
             compute_s=np.array(compute), compute_cpu_s=np.array(compute_cpu),
+            state_losses=np.array(losses), skid_resets=cycle.est.n_skid_resets,
             wall_s=time.perf_counter() - wall0)
 
 

@@ -47,6 +47,10 @@ class RunResult:
     risk_inputs: np.ndarray = field(default_factory=lambda: np.zeros((0, 7)))
     compute_s: np.ndarray = field(default_factory=lambda: np.zeros(0))    # per predictor cycle
     compute_cpu_s: np.ndarray = field(default_factory=lambda: np.zeros(0))  # its thread CPU
+    # receive times (s) of the samples at which the estimator dropped its state (STALE until
+    # it re-initializes), and its count of runaway skid rates reset to rest
+    state_losses: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    skid_resets: int = 0
     wall_s: float = 0.0
 
     # --- figures --------------------------------------------------------------------------
