@@ -112,3 +112,26 @@ def test_a_soft_start_ramps_at_its_rate_then_brakes():
     assert table_at(ut, uv, 1.5)[1] == pytest.approx(-0.5)     # reached before the hold ends
     BR.candidate_table(np.zeros(2), np.array([0.0, -0.5]), 0.5, 2.0, ut, uv)
     assert table_at(ut, uv, 0.01)[1] == pytest.approx(-0.5)    # no soft start: at once
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.tuples(command, command),
+       st.lists(st.tuples(command, command, st.sampled_from([0.25, 1.0, 4.0, 20.0]),
+                          st.booleans()), min_size=1, max_size=6),
+       st.floats(0.0, 0.3))
+def test_the_batch_of_tables_is_each_table(u0, rows, hold):
+    """The limit search builds its candidates' tables in one compiled call: row by row the
+    table :func:`candidate_table` gives alone (the same bits), and its rest time."""
+    u_now = np.array(u0)
+    cands = np.array([(a, b) for a, b, _, _ in rows], dtype=float)
+    rates = np.array([r for _, _, r, _ in rows], dtype=float)
+    rises = np.array([BR.RISE_RATE if s else math.inf for *_, s in rows])
+    n = len(rows)
+    uts, uvs, t_rest = np.empty((n, BR.N_PTS)), np.empty((n, BR.N_PTS, 2)), np.empty(n)
+    BR.candidate_tables(u_now, cands, hold, rates, rises, uts, uvs, t_rest)
+    for i in range(n):
+        ut, uv = np.zeros(BR.N_PTS), np.zeros((BR.N_PTS, 2))
+        assert t_rest[i] == BR.candidate_table(u_now, cands[i], hold, rates[i], ut, uv,
+                                               rises[i])
+        assert np.array_equal(uts[i], ut) and np.array_equal(uvs[i], uv)
+        assert np.all(np.diff(ut) > 0) and t_rest[i] in ut

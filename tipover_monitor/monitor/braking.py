@@ -50,28 +50,33 @@ RISE_RATE = 0.5      # 1/s: the soft start (rest to a quarter of full command in
 N_PTS = 8            # rows of a candidate table (breakpoints, padded)
 
 
+@njit(cache=True)
 def move(a: float, b: float, d: float) -> float:
     """``a`` moved towards ``b`` by at most ``d`` (through zero if they differ in sign)."""
     return b if abs(b - a) <= d else a + math.copysign(d, b - a)
 
 
+@njit(cache=True)
 def rises(applied: float, target: float) -> bool:
     """A start from rest or a rise in the same direction (shaped only by the soft start)."""
     return applied == 0.0 or (target * applied > 0.0 and abs(target) >= abs(applied))
 
 
+@njit(cache=True)
 def brake_step(applied: float, target: float, max_step: float) -> float:
     """One limiter step from ``applied`` towards ``target``: a rise is taken at once, any
     other change (a fall, a reversal: through zero) by at most ``max_step``."""
     return target if rises(applied, target) else move(applied, target, max_step)
 
 
+@njit(cache=True)
 def rise_base(applied: float, out: float) -> float:
     """Where a rise towards ``out`` starts: ``applied`` in the same direction, else zero (a
     reversal falls to zero first)."""
     return applied if applied * out > 0.0 else 0.0
 
 
+@njit(cache=True)
 def soft_start(applied: float, out: float, max_rise: float) -> float:
     """``out`` with its rise beyond what was applied (from zero after a reversal) limited to
     ``max_rise`` (``inf``: ``out``): the soft start of a marked direction."""
@@ -81,6 +86,7 @@ def soft_start(applied: float, out: float, max_rise: float) -> float:
     return move(base, out, max_rise)
 
 
+@njit(cache=True)
 def _value(u0: float, c: float, hold: float, rate: float, rise: float, t: float) -> float:
     """One actuator's candidate command at ``t`` (s from the cycle stamp): ``u0`` moved
     towards ``c`` as the limiter moves it without a soft stop (a fall at the rate; a rise or a
@@ -95,17 +101,45 @@ def _value(u0: float, c: float, hold: float, rate: float, rise: float, t: float)
     return v if t <= hold else move(v, 0.0, rate * (t - hold))
 
 
-def _breaks(u0: float, c: float, hold: float, rate: float, rise: float) -> list[float]:
-    """Times where one actuator's candidate profile (:func:`_value`) changes slope."""
-    out = [hold]
+@njit(cache=True)
+def _breaks(u0: float, c: float, hold: float, rate: float, rise: float, out: np.ndarray,
+            n: int) -> int:
+    """Times where one actuator's candidate profile (:func:`_value`) changes slope, written
+    to ``out`` from index ``n`` on; returns the new count."""
     if rises(u0, c) or c * u0 < 0.0:
         base = rise_base(u0, c)
         if not math.isinf(rise) and abs(c) > abs(base) and abs(c - base) / rise < hold:
-            out.insert(0, abs(c - base) / rise)
+            out[n] = abs(c - base) / rise
+            n += 1
     elif abs(c - u0) / rate < hold:
-        out.insert(0, abs(c - u0) / rate)
-    out.append(hold + abs(_value(u0, c, hold, rate, rise, hold)) / rate)
-    return out
+        out[n] = abs(c - u0) / rate
+        n += 1
+    out[n] = hold
+    out[n + 1] = hold + abs(_value(u0, c, hold, rate, rise, hold)) / rate
+    return n + 2
+
+
+@njit(cache=True)
+def _table(u0: np.ndarray, cand: np.ndarray, hold: float, rate: float, rise: float,
+           ut: np.ndarray, uv: np.ndarray) -> float:
+    """:func:`candidate_table` (compiled)."""
+    ts = np.empty(7)
+    ts[0] = 0.0
+    n = _breaks(u0[0], cand[0], hold, rate, rise, ts, 1)
+    n = _breaks(u0[1], cand[1], hold, rate, rise, ts, n)
+    ts = np.sort(ts[:n])
+    k = 0                               # the distinct times, ascending (n <= 7 < N_PTS)
+    for i in range(n):
+        if ts[i] >= 0.0 and (k == 0 or ts[i] != ut[k - 1]):
+            ut[k] = ts[i]
+            k += 1
+    t_rest = ut[k - 1]
+    for i in range(k, N_PTS):           # padded a second apart
+        ut[i] = ut[i - 1] + 1.0
+    for i in range(N_PTS):
+        uv[i, 0] = _value(u0[0], cand[0], hold, rate, rise, ut[i])
+        uv[i, 1] = _value(u0[1], cand[1], hold, rate, rise, ut[i])
+    return t_rest
 
 
 def candidate_table(u_now: np.ndarray, cand: np.ndarray, hold: float, rate: float,
@@ -113,18 +147,25 @@ def candidate_table(u_now: np.ndarray, cand: np.ndarray, hold: float, rate: floa
     """Fill ``ut`` (N_PTS,) and ``uv`` (N_PTS, 2) with the candidate's command table; returns
     the time (s) the command is back to zero. ``rise``: the soft start of the candidate's
     rising components (1/s; ``inf``: they rise at once)."""
-    ts = {0.0}
-    for a in (0, 1):
-        ts.update(_breaks(float(u_now[a]), float(cand[a]), hold, rate, rise))
-    times = sorted(t for t in ts if t >= 0.0)
-    t_rest = times[-1]
-    while len(times) < N_PTS:
-        times.append(times[-1] + 1.0)
-    for i, t in enumerate(times[:N_PTS]):
-        ut[i] = t
-        uv[i, 0] = _value(float(u_now[0]), float(cand[0]), hold, rate, rise, t)
-        uv[i, 1] = _value(float(u_now[1]), float(cand[1]), hold, rate, rise, t)
-    return t_rest
+    return float(_table(np.asarray(u_now, float), np.asarray(cand, float), float(hold),
+                        float(rate), float(rise), ut, uv))
+
+
+@njit(cache=True)
+def candidate_tables(u_now: np.ndarray, cands: np.ndarray, hold: float, rates: np.ndarray,
+                     rises: np.ndarray, uts: np.ndarray, uvs: np.ndarray,
+                     t_rest: np.ndarray) -> None:  # pragma: no cover - compiled
+    """:func:`candidate_table` of each row of ``cands`` (n, 2) at its rate and soft start
+    (``rates``, ``rises`` (n,)) into ``uts`` (n, N_PTS), ``uvs`` (n, N_PTS, 2), ``t_rest``."""
+    for i in range(cands.shape[0]):
+        t_rest[i] = _table(u_now, cands[i], hold, rates[i], rises[i], uts[i], uvs[i])
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's cache) the scalar steps the limiter calls at each operator
+    command, so that its first command does not wait for them (~1 s on this machine)."""
+    brake_step(0.5, 0.25, 0.01)
+    soft_start(0.25, 0.5, 0.01)
 
 
 def stop_table(u_now: np.ndarray, rate: float, ut: np.ndarray, uv: np.ndarray) -> float:

@@ -187,12 +187,13 @@ class _Batch:
         n = len(cands)
         uts = np.empty((n, BR.N_PTS))
         uvs = np.empty((n, BR.N_PTS, 2))
-        steps = np.empty(n, np.int64)
-        rises = [math.inf] * n if rises is None else rises
-        for i, (c, r, q) in enumerate(zip(cands, rates, rises, strict=True)):
-            t_rest = BR.candidate_table(u_now, c, hold, r, uts[i], uvs[i], q)
-            t_end = min(self.cfg.max_rollout, t_rest + self.cfg.settle_time)
-            steps[i] = int(math.ceil(t_end / self.dt))
+        t_rest = np.empty(n)
+        BR.candidate_tables(u_now, np.array(cands, dtype=float).reshape(n, 2), hold,
+                            np.array(rates, dtype=float),
+                            np.full(n, math.inf) if rises is None else np.array(rises, float),
+                            uts, uvs, t_rest)
+        t_end = np.minimum(self.cfg.max_rollout, t_rest + self.cfg.settle_time)
+        steps = np.ceil(t_end / self.dt).astype(np.int64)
         n_m = len(self.models)
         summaries = np.empty((n_m, n, IN.N_SUMMARY))
         todo = np.arange(n)
@@ -207,19 +208,18 @@ class _Batch:
             self.count += int(todo.size)
             if np.any(sub[:, IN.S_STATUS] == IN.STATUS_DIVERGED):
                 raise ModelDivergence(float(sub[0, IN.S_T_END]), 'limit search rollout diverged')
-            todo = todo[[self._passes(row) for row in sub]]
+            todo = todo[self._passes(sub)]
         admitted = np.zeros(n, bool)        # by every member (what is left to do after all)
         admitted[todo] = True
-        worst: list[Candidate] = []
-        for i in range(n):
-            s = summaries[:, i]
-            tu = s[:, IN.S_T_UNLOAD]
-            t_unload = float(np.nanmin(tu)) if np.any(np.isfinite(tu)) else math.nan
-            mm = float(s[:, IN.S_MIN_MARGIN].min())
-            over = bool(np.any(s[:, IN.S_STATUS] == IN.STATUS_OVERTURNED))
-            worst.append(Candidate(cands[i].copy(), rates[i], mm, t_unload, over,
-                                   bool(admitted[i])))
-        return worst
+        tu = summaries[:, :, IN.S_T_UNLOAD]          # worst case over the members
+        fin = np.isfinite(tu)
+        t_unload = np.where(fin, tu, math.inf).min(axis=0)      # inf: none (NaN below)
+        mm = summaries[:, :, IN.S_MIN_MARGIN].min(axis=0)
+        over = (summaries[:, :, IN.S_STATUS] == IN.STATUS_OVERTURNED).any(axis=0)
+        return [Candidate(np.array(cands[i], dtype=float), rates[i], float(mm[i]),
+                          float(t_unload[i]) if math.isfinite(t_unload[i]) else math.nan,
+                          bool(over[i]), bool(admitted[i]))
+                for i in range(n)]
 
     def first(self, u_now: np.ndarray, cands: list[np.ndarray], hold: float,
               rates: list[float], rises: list[float] | None = None) -> list[Candidate]:
@@ -234,10 +234,11 @@ class _Batch:
                 break
         return out
 
-    def _passes(self, s: np.ndarray) -> bool:
-        """One member's summary admits its candidate (no unload or overturn, the margin)."""
-        return bool(not math.isfinite(s[IN.S_T_UNLOAD]) and s[IN.S_STATUS] !=
-                    IN.STATUS_OVERTURNED and s[IN.S_MIN_MARGIN] >= self.cfg.safe_margin)
+    def _passes(self, sub: np.ndarray) -> np.ndarray:
+        """Which members' summaries (rows of ``sub``) admit their candidates (no unload or
+        overturn, the margin)."""
+        return (~np.isfinite(sub[:, IN.S_T_UNLOAD]) & (sub[:, IN.S_STATUS] !=
+                IN.STATUS_OVERTURNED) & (sub[:, IN.S_MIN_MARGIN] >= self.cfg.safe_margin))
 
 
 def search(models: list[Any], x0: np.ndarray, u_now: np.ndarray, rear_at_risk: bool,

@@ -27,7 +27,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 import math
 
-from tipover_monitor.monitor.braking import brake_step, soft_start
+from tipover_monitor.monitor.braking import brake_step, soft_start, warm_up
 from tipover_monitor.monitor.limits import FAIL_SAFE, Limits, intersect_fail_safe
 from tipover_monitor.settings.schema import Settings, setting
 
@@ -75,6 +75,7 @@ def soft_limit(applied: float, target: float, raw: float, max_cut: float,
 
 class CommandLimiter:
     def __init__(self, cfg: LimiterConfig) -> None:
+        warm_up()                             # the compiled steps, before the first command
         self.cfg = cfg
         self.valid: Limits | None = None      # last limits that kept the contract
         self.valid_rx = -math.inf
