@@ -48,9 +48,10 @@ def test_operator_abrupt_stop_is_shaped_and_nothing_lifts():
     assert free.max_rear_lift > 0.002
     assert free.first_lift() > 1.1 + 0.4                      # after the release at 1.1 s
     assert lim.upright and lim.max_rear_lift <= 0.0
-    # 0.66 measured (0.81 while the payload estimate took ~3 s to become valid and the
-    # model held the 3000 kg prior: a lighter machine than the 6200 kg one, let through more)
-    assert lim.motion_delivered() >= 0.6
+    # 0.57 measured since the limits do not loosen after a prediction of WARNING or worse
+    # (limits.relax_until; 0.66 before, 0.81 while the payload estimate took ~3 s to become
+    # valid and the model held the 3000 kg prior, a lighter machine, and let through more)
+    assert lim.motion_delivered() >= 0.5
     shaped = np.abs(lim.u_applied[:, 0]) > np.abs(lim.u_operator[:, 0]) + 1e-6
     assert shaped.any()                                       # the soft stop acted
 

@@ -218,6 +218,31 @@ def test_warning_fail_safe_intersects_limits():
     assert not level_known(r.level)
 
 
+def test_warning_does_not_loosen_limits_while_it_warns():
+    """The limits the warning publishes do not loosen after a prediction that is WARNING or
+    worse by itself (the search admitting more because the base rocked to a favourable phase
+    is not trusted then); after CAUTION ones they relax at their rate."""
+    from tipover_monitor.monitor.codes import WARNING, WHATIF_LIMIT
+    from tipover_monitor.monitor.outcomes import WhatIfResult
+
+    def boom_down(limit: float) -> list[WhatIfResult]:
+        return [WhatIfResult(0, -1, 0.5, 0.1, math.nan, WHATIF_LIMIT, limit, 2.0, True)]
+
+    w = WarningCycle(WarningConfig())
+    r = w.on_prediction(_pred(0.0, command=(-0.6, 0.0), min_margin=0.1,
+                              what_ifs=boom_down(-0.15)), 0.0)
+    assert r.level == WARNING and r.limits.lo[0] == -0.15
+    for k in range(1, 30):                    # the search admits -0.6 while the level warns
+        r = w.on_prediction(_pred(0.04 * k, command=(-0.6, 0.0), min_margin=0.1,
+                                  what_ifs=boom_down(-0.6)), 0.04 * k)
+        assert r.level == WARNING and r.limits.lo[0] == -0.15, k
+    assert 'held' in r.limits.reasons[0]
+    for k in range(30, 80):                   # margins back: CAUTION after the hold time
+        r = w.on_prediction(_pred(0.04 * k, command=(-0.6, 0.0), min_margin=0.33,
+                                  what_ifs=boom_down(-0.6)), 0.04 * k)
+    assert r.level == 1 and r.limits.lo[0] == pytest.approx(-0.6)
+
+
 def test_warning_applies_run_time_changes():
     from tipover_monitor.settings.schema import with_values
 

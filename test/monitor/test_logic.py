@@ -184,3 +184,25 @@ def test_limits_carry_the_soft_start_of_the_marked_directions():
     cur = tr.update(lim, 0.0)
     assert cur.soft_start == lim.soft_start and 'soft start' in cur.reasons[1]
     assert tr.update(LM.target_limits([]), 0.1).soft_start == 0
+
+
+def test_limits_tracker_holds_its_limits_while_the_monitor_warns():
+    """After a prediction above ``relax_until`` (CAUTION) a looser target does not loosen the
+    limits (a base rocked to a favourable phase made the search admit more while the held
+    command was predicted to unload); a tighter one still tightens at once; at CAUTION again
+    they relax at their rate, and the reason says why they are held."""
+    from tipover_monitor.monitor.codes import CAUTION, DANGER, STALE, TIPPING, WARNING
+
+    tr = LM.LimitTracker(LM.LimitConfig(relax_rate=1.0, relax_delay=0.0))
+    assert [tr.relaxes_at(v) for v in (0, CAUTION, WARNING, DANGER, TIPPING, STALE)] == \
+        [True, True, False, False, False, False]
+    tr.update(LM.Limits([-0.2, -1.0], [1.0, 1.0], ['boom - capped', '']), 0.0)
+    loose = LM.Limits([-0.8, -1.0], [1.0, 1.0], ['boom - capped at 0.80', ''])
+    cur = tr.update(loose, 0.5, relax=tr.relaxes_at(WARNING))
+    assert cur.lo[0] == -0.2 and 'held, risk above CAUTION' in cur.reasons[0]
+    cur = tr.update(LM.Limits([-0.1, -1.0], [1.0, 0.5]), 0.6, relax=False)
+    assert cur.lo[0] == -0.1 and cur.hi[1] == 0.5                  # tightens at once
+    cur = tr.update(loose, 0.9, relax=tr.relaxes_at(CAUTION))
+    assert cur.lo[0] == pytest.approx(-0.4) and cur.hi[1] == pytest.approx(0.8)
+    everywhere = LM.LimitTracker(LM.LimitConfig(relax_until='TIPPING'))
+    assert everywhere.relaxes_at(TIPPING) and not everywhere.relaxes_at(STALE)

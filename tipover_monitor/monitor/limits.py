@@ -14,8 +14,12 @@ its direction (``braking.soft_start``: a step start there was predicted to unloa
 command down at the braking rate, which is what the predictor assumed) and relaxes at no more
 than ``relax_rate`` per second, and only towards the tightest target of the last
 ``relax_delay`` s, so a limit does not chatter with the prediction (nor with the phase of a
-rocking base). With no trustworthy prediction (stale/failed) every direction is capped at +/-
-``fail_safe_limit``, intersected with the limits in force.
+rocking base), and only after a prediction whose own level (the held command's, before
+hysteresis and hold time: :func:`risk.raw_level`) is at most ``relax_until``: CAUTION, so that
+no limit loosens while the held command is predicted to come near unloading an edge (a
+restoring direction keeps its floor: the operator can always move back). With no trustworthy
+prediction (stale/failed) every direction is capped at +/- ``fail_safe_limit``, intersected
+with the limits in force.
 """
 
 from __future__ import annotations
@@ -26,7 +30,14 @@ from dataclasses import dataclass, field
 import math
 from typing import Protocol
 
-from tipover_monitor.monitor.codes import WHATIF_BRAKE, WHATIF_LIMIT, WHATIF_STOP, soft_start_bit
+from tipover_monitor.monitor.codes import (
+    LEVEL_NAMES,
+    WHATIF_BRAKE,
+    WHATIF_LIMIT,
+    WHATIF_STOP,
+    level_known,
+    soft_start_bit,
+)
 from tipover_monitor.settings.schema import Settings, setting
 
 BOOM, STICK = 0, 1
@@ -44,6 +55,15 @@ class LimitConfig(Settings):
                                  description='A limit relaxes only towards the tightest target '
                                  'of this last stretch of time (a rocking base makes the '
                                  'admissible command swing with its phase: ~1.5-3.5 Hz)')
+    relax_until: str = setting(
+        'CAUTION', unit='', choices=('SAFE', 'CAUTION', 'WARNING', 'DANGER', 'TIPPING'),
+        ros='limit_relax_until', description='Limits relax only after a prediction whose own '
+        'level (before hysteresis and hold) is at most this (CAUTION: not while the held '
+        'command is predicted to come near unloading an edge; TIPPING: always)',
+        source='campaign trials, 2026-12-16: relaxing while the held command was predicted to '
+        'unload (the search admitted more on a favourable phase of the rocking base) let the '
+        '4 limited standard trials that lifted most lift the rear edge 12-47 mm; held above '
+        'CAUTION none of them lifts (docs/limits.md)')
     fail_safe_limit: float = setting(0.2, unit='1', lo=0.0, hi=1.0,
                                      description='|command| cap when stale/unknown (never above '
                                      'the limits in force: the cap is intersected with them)')
@@ -178,13 +198,22 @@ class LimitTracker:
         self._t = now
         return self.current.copy()
 
-    def update(self, target: Limits, now: float) -> Limits:
+    def relaxes_at(self, level: int) -> bool:
+        """Whether the limits may loosen after a prediction of raw ``level``
+        (``relax_until``)."""
+        until = next(k for k, v in LEVEL_NAMES.items() if v == self.cfg.relax_until)
+        return level_known(level) and level <= until
+
+    def update(self, target: Limits, now: float, relax: bool = True) -> Limits:
+        """The limits to publish for ``target`` at ``now``; ``relax`` False (the prediction's
+        level above ``relax_until``, :meth:`relaxes_at`): they tighten but do not loosen."""
         target = self._tightest(target, now)
         dt = 0.0 if math.isnan(self._t) else max(0.0, now - self._t)
         self._t = now
-        step = self.cfg.relax_rate * dt
+        step = self.cfg.relax_rate * dt if relax else 0.0
         cur = self.current
         for a in (BOOM, STICK):
+            held = not relax and (target.lo[a] < cur.lo[a] or target.hi[a] > cur.hi[a])
             if target.lo[a] >= cur.lo[a]:      # tighter (or as tight): at once
                 cur.lo[a] = target.lo[a]
             else:
@@ -197,6 +226,10 @@ class LimitTracker:
             if free:      # a free direction keeps only a soft start's reason
                 soft = target.soft_start & (soft_start_bit(a, 1) | soft_start_bit(a, -1))
                 cur.reasons[a] = target.reasons[a] if soft else ''
+                continue
+            if held:
+                cur.reasons[a] = (f'{NAMES[a]}: held, risk above {self.cfg.relax_until} (the '
+                                  f'search: {target.reasons[a] or "free"})')
             else:
                 cur.reasons[a] = (target.reasons[a]
                                   or f'{NAMES[a]}: relaxing at {self.cfg.relax_rate:g}/s')

@@ -79,7 +79,9 @@ class WarningCycle:
             tgt = LM.target_limits(p.what_ifs)
             if tgt.no_safe_stop:
                 reason += '; no safe stop predicted'
-            lim = self.lims.update(tgt, now) if fresh else self.lims.current.copy()
+            relax = self.lims.relaxes_at(RK.raw_level(s, self.cfg.risk))
+            lim = (self.lims.update(tgt, now, relax) if fresh
+                   else self.lims.current.copy())
             edge = p.unload_edge if p.unload_edge != EDGE_NONE else p.lift_off_edge
             r = RiskOutcome(now, level, reason, lim, risk=RK.risk_score(s, p.horizon),
                             margin_now=p.margin_now, min_margin_predicted=p.min_margin,

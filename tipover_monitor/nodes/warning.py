@@ -2,7 +2,8 @@
 """warning: predictions -> tip-over risk (levels with hysteresis + hold) and directional limits
 (the predictor's limit search: the largest admissible command per worsening direction, the
 braking profile, soft stop and no-safe-stop flags; tightened at once, relaxed at
-``limit_relax_rate`` towards the tightest target of the last ``limit_relax_delay`` s).
+``limit_relax_rate`` towards the tightest target of the last ``limit_relax_delay`` s, and only
+after a prediction whose own level is at most ``limit_relax_until``).
 
 Subscribes ``tipover/prediction``; publishes ``tipover/risk`` (TipOverRisk) and
 ``tipover/command_limits`` (CommandLimits), reliable + transient-local, at a fixed ``rate`` and
