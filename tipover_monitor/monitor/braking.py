@@ -30,8 +30,10 @@ candidate ``c`` (reached at ``rate`` if lower, at once if higher or reversed) he
 manoeuvre); with a soft start, a rise towards ``c`` at no more than its rate. Its limit, as
 the limiter steps at ever smaller intervals, is the table: ``test/filter/test_braking.py``.
 
-:func:`rollout_tables` rolls out a batch of such tables in one compiled call (GIL released),
-each to its own length and each stopped at its first unloading.
+:func:`candidate_tables` builds a batch of such tables and :func:`rollout_tables` rolls them
+out, each in one compiled call (GIL released), each rollout to its own length and stopped at
+its first unloading. The scalar steps are compiled too (the limiter and the tables share
+them; :func:`warm_up` loads them before a limiter's first command).
 """
 
 from __future__ import annotations
