@@ -89,6 +89,13 @@ def soft_start(applied: float, out: float, max_rise: float) -> float:
 
 
 @njit(cache=True)
+def _at_once(u0: float, c: float) -> bool:
+    """The candidate's move from ``u0`` to ``c`` is a rise or a reversal: the operator's, taken
+    at once (or as a soft start), not braked at the rate."""
+    return rises(u0, c) or c * u0 < 0.0
+
+
+@njit(cache=True)
 def _value(u0: float, c: float, hold: float, rate: float, rise: float, t: float) -> float:
     """One actuator's candidate command at ``t`` (s from the cycle stamp): ``u0`` moved
     towards ``c`` as the limiter moves it without a soft stop (a fall at the rate; a rise or a
@@ -96,7 +103,7 @@ def _value(u0: float, c: float, hold: float, rate: float, rise: float, t: float)
     gently than this; with a soft start, ``rise`` finite, the rise beyond ``u0`` (from zero
     after a reversal) at that rate), until ``hold``; then braked to zero at the rate."""
     th = min(t, hold)
-    if rises(u0, c) or c * u0 < 0.0:
+    if _at_once(u0, c):
         v = c if math.isinf(rise) else soft_start(u0, c, rise * th)
     else:
         v = move(u0, c, rate * th)
@@ -108,7 +115,7 @@ def _breaks(u0: float, c: float, hold: float, rate: float, rise: float, out: np.
             n: int) -> int:
     """Times where one actuator's candidate profile (:func:`_value`) changes slope, written
     to ``out`` from index ``n`` on; returns the new count."""
-    if rises(u0, c) or c * u0 < 0.0:
+    if _at_once(u0, c):
         base = rise_base(u0, c)
         if not math.isinf(rise) and abs(c) > abs(base) and abs(c - base) / rise < hold:
             out[n] = abs(c - base) / rise

@@ -125,7 +125,7 @@ def target_limits(entries: Sequence[SearchEntry]) -> Limits:
             continue
         a, c = w.actuator, float(w.command)
         sign = '+' if w.direction > 0 else '-'
-        rise = float(getattr(w, 'rise_rate', 0.0))
+        rise = float(w.rise_rate)
         if math.isfinite(rise) and rise > 0.0:
             out.soft_start |= soft_start_bit(a, w.direction)
             out.rise_rate = rise
