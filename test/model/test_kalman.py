@@ -15,6 +15,7 @@ import pytest
 from tipover_monitor.model import kalman as KF
 
 STROKES = np.array([[-0.6, 1.1], [-2.6, -0.5]])
+NO_TOL = np.zeros(2)
 angle = st.floats(-4.0, 4.0, allow_nan=False)
 rate = st.floats(-3.0, 3.0, allow_nan=False)
 
@@ -24,7 +25,8 @@ rate = st.floats(-3.0, 3.0, allow_nan=False)
 def test_write_arm_clamps_to_the_strokes(q4, qd4, q5, qd5):
     js = np.array([[q4, qd4, 0.0], [q5, qd5, 0.0]])
     x = np.zeros(18)
-    KF.write_arm(js, x, STROKES)
+    x[3:5] = STROKES.mean(axis=1)                           # the model's arm inside the strokes
+    KF.write_arm(js, x, STROKES, NO_TOL)
     for j, (q, qd) in enumerate(((q4, qd4), (q5, qd5))):
         lo, hi = STROKES[j]
         want_q = min(max(q, lo), hi)
@@ -33,6 +35,43 @@ def test_write_arm_clamps_to_the_strokes(q4, qd4, q5, qd5):
         assert x[3 + j] == want_q
         assert x[8 + j] == want_qd
     assert not np.any(np.delete(x, [3, 4, 8, 9]))          # nothing else written
+
+
+@settings(max_examples=400, deadline=None)
+@given(st.sampled_from([0, 1]), st.booleans(), st.booleans(), st.floats(-0.01, 0.01),
+       st.floats(1e-4, 0.05), rate, rate, st.floats(0.0, 0.01))
+def test_write_arm_leaves_a_joint_in_its_stop_to_the_model(j, upper, model_in_stop, off, depth,
+                                                         qd, qd_model, tol):
+    """A joint the tracker holds at a stop (``off`` inside its edge, within ``tol``, or beyond)
+    while the model's joint is in that stop keeps the model's angle and rate (its stop spring
+    carries the pressures); a model joint short of the stop, or a tracker farther than ``tol``
+    inside, is written as before (clamped to the stroke)."""
+    lo, hi = STROKES[j]
+    sign, edge = (1.0, hi) if upper else (-1.0, lo)
+    q_trk = edge - sign * off
+    x = np.zeros(18)
+    x[3:5] = STROKES.mean(axis=1)
+    x[3 + j] = edge + sign * (depth if model_in_stop else -depth)
+    x[8 + j] = qd_model
+    before = x.copy()
+    js = np.zeros((2, 3))
+    js[j] = (q_trk, qd, 0.0)
+    js[1 - j] = (float(np.mean(STROKES[1 - j])), 0.0, 0.0)
+    tols = np.zeros(2)
+    tols[j] = tol
+    KF.write_arm(js, x, STROKES, tols)
+    at_stop = q_trk >= hi - tol if upper else q_trk <= lo + tol
+    if model_in_stop and at_stop:
+        assert (x[3 + j], x[8 + j]) == (before[3 + j], before[8 + j])
+    else:
+        assert (x[3 + j], x[8 + j]) == _clamped(q_trk, qd, lo, hi)
+    assert (x[4 - j], x[9 - j]) == (js[1 - j, 0], 0.0)          # the other joint as tracked
+
+
+def _clamped(q, qd, lo, hi):
+    """write_arm's clamp to the stroke, written out."""
+    into_stop = (q < lo and qd < 0.0) or (q > hi and qd > 0.0)
+    return min(max(q, lo), hi), 0.0 if into_stop else qd
 
 
 finite = st.floats(-10.0, 10.0, allow_nan=False)
@@ -88,9 +127,9 @@ def test_write_arm_conserving_keeps_the_base_momentum(machine, q4, q5, q3, qd, q
     x[10:18] = np.arange(8) + 1.0
     js = np.array([[q4 + 0.001, qd4, 0.0], [q5 - 0.001, qd5, 0.0]])
     want = x.copy()
-    KF.write_arm(js, want, STROKES_215B)
+    KF.write_arm(js, want, STROKES_215B, NO_TOL)
     got = x.copy()
-    BO.write_arm_conserving(js, got, STROKES_215B, machine.P)
+    BO.write_arm_conserving(js, got, STROKES_215B, NO_TOL, machine.P)
     assert np.array_equal(got[[0, 1, 2, 3, 4, 8, 9]], want[[0, 1, 2, 3, 4, 8, 9]])
     assert np.array_equal(got[10:], x[10:])
     M = mass_matrix(got[0:5], machine.params)

@@ -116,11 +116,17 @@ def test_imu_joints_pressures_at_own_rates_recover_the_base(machine, run):
     # the ground is level: the slope estimate holds it while all edges bear
     assert np.abs(before[:, 5]).max() < 0.01
     # through lift-off (the rear edge leaves the ground at ~3.8 s: a transient of ~40 mm while
-    # the IMU's innovations are beyond the gate) the model holds the base within centimetres,
-    # and it re-locks within millimetres on the overturn that follows
-    assert np.abs(errs[:, 0]).max() < 0.06        # 51 mm at 3.95 s (43 mm before the base
-    #                                               kept its momentum; better after it)
-    assert np.abs(errs[errs[:, 4] > 4.5, 0]).max() < 5e-3
+    # the IMU's innovations are beyond the gate) the model holds the base within centimetres
+    assert np.abs(errs[:, 0]).max() < 0.065       # 57 mm at 3.95 s
+    # on the overturn that follows the estimate holds the rear edge off the ground, as the
+    # plant does, and the base within centimetres: the stick's end-stop impact at 2.7 s leaves
+    # a skid-rate error of ~0.05 m/s the IMU cannot see (the seed's mu_s = 0.05 lets the
+    # machine slide), the plant's skid sticks at 3.2 s and the model's slides on; the base then
+    # stands 31 mm and 13 mrad off (1.6 mm while the stick's angle in its stop was clamped to
+    # the stop's edge, which the campaigns' state losses at rest paid for: kalman.write_arm)
+    late = errs[errs[:, 4] > 4.5]
+    assert np.abs(late[:, 2]).max() == 0.0
+    assert np.abs(late[:, 0]).max() < 0.04
     # the slope is held while an edge is off the ground (it cannot be told from the tilt then)
     assert np.abs(errs[:, 5]).max() < 0.003
 

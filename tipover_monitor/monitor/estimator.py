@@ -12,7 +12,8 @@ machine has them), odometry where it has RTK, and the valve commands.
   prediction time :meth:`StateEstimator.state_at` brings it forward to ``now`` through the model
   under the commands received since (latency compensation).
 * **Arm.** A constant-acceleration Kalman filter per joint on the measured angles (and rates)
-  gives q4, q5, their rates and accelerations at any sample time.
+  gives q4, q5, their rates and accelerations at any sample time; a joint held against its end
+  stop is left to the model's stop, which then carries what the pressures push against it.
 * **Base.** Heave, pitch, skid velocity, the ground slope and the gyro bias come from a Kalman
   filter (``model/base_observer.py``) whose process model is the full model itself (eq. 4 with the
   ground forces of eq. 9-17 and the hydraulics), driven by the measured arm and pressures: the
@@ -67,6 +68,7 @@ SLOPE_CONTACT = 0.05    # each edge's share of the normal load for the IMU to mo
 IMU_ROWS = np.array([BO.Z_GYRO, BO.Z_FX, BO.Z_FZ])
 IMU_ROWS_PITCH = np.array([BO.Z_GYRO, BO.Z_FX, BO.Z_FZ, BO.Z_PITCH])
 ODOM_VAR = np.array([1e-6, 1e-6, 1e-4, 1e-4, 1e-4])   # heave, pitch, their rates and skid's
+STOP_SIGMA = 3.0        # the tracker at a stop: within this many of its angle's std
 INITIAL_STD = np.array([0.01, 0.01, 0.02, 0.02, 0.02, 1e-3, 1e-3, 0.15, 0.01])  # s at start (BO)
 
 
@@ -128,10 +130,6 @@ class StateEstimator:
         self.machine = machine
         self.P = machine.P.copy()
         BO.set_slope(self.P, self.slope)
-
-    @property
-    def has_imu(self) -> bool:
-        return IMU in self.streams
 
     # --- inputs ---------------------------------------------------------------------------
     def add_command(self, t: float, boom: float, stick: float) -> None:
@@ -253,11 +251,13 @@ class StateEstimator:
         self.stamp = t
 
     def _write_arm(self) -> None:
-        """The arm tracker's angles and rates into x, within the cylinder strokes (a tracker
-        beyond an end stop would push the model's stiff stop spring in and throw the modelled
-        base about), the base's momentum kept (``base_observer.write_arm_conserving``)."""
+        """The arm tracker's angles and rates into x within the cylinder strokes, the base's
+        momentum kept (``base_observer.write_arm_conserving``); a joint the tracker holds at a
+        stop (within ``STOP_SIGMA`` of its angle's std) is left to the model's stop where the
+        model's joint is in it (``kalman.write_arm``)."""
         assert self.x is not None
-        BO.write_arm_conserving(self.js, self.x, self.strokes, self.P)
+        tol = STOP_SIGMA * np.sqrt(np.maximum(self.Jp[:, 0, 0], 0.0))
+        BO.write_arm_conserving(self.js, self.x, self.strokes, tol, self.P)
         BO.read_base(self.x, self.s)
 
     def _use(self, s: Sample) -> None:
@@ -343,7 +343,7 @@ class StateEstimator:
         BO.read_base(x, self.s)
         self.s[BO.S_SLOPE] = slope
         std = INITIAL_STD.copy()
-        if not self.has_imu:
+        if IMU not in self.streams:
             std[BO.S_SLOPE] = std[BO.S_BG] = 0.0
         self.Pc = np.diag(std ** 2)
         if bias_var is not None:
@@ -391,9 +391,7 @@ class StateEstimator:
 
     @property
     def normal_forces(self) -> tuple[float, float]:
-        from tipover_monitor.model import ground as GR
-
-        return float(self.aux[AUX_G + GR.FN_R]), float(self.aux[AUX_G + GR.FN_F])
+        return float(self.aux[AUX_G + FN_R]), float(self.aux[AUX_G + FN_F])
 
     @property
     def payload_estimate(self) -> float:
