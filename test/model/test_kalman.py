@@ -15,7 +15,6 @@ import pytest
 from tipover_monitor.model import kalman as KF
 
 STROKES = np.array([[-0.6, 1.1], [-2.6, -0.5]])
-NO_TOL = np.zeros(2)
 angle = st.floats(-4.0, 4.0, allow_nan=False)
 rate = st.floats(-3.0, 3.0, allow_nan=False)
 
@@ -26,7 +25,7 @@ def test_write_arm_clamps_to_the_strokes(q4, qd4, q5, qd5):
     js = np.array([[q4, qd4, 0.0], [q5, qd5, 0.0]])
     x = np.zeros(18)
     x[3:5] = STROKES.mean(axis=1)                           # the model's arm inside the strokes
-    KF.write_arm(js, x, STROKES, NO_TOL)
+    KF.write_arm(js, x, STROKES)
     for j, (q, qd) in enumerate(((q4, qd4), (q5, qd5))):
         lo, hi = STROKES[j]
         want_q = min(max(q, lo), hi)
@@ -37,15 +36,15 @@ def test_write_arm_clamps_to_the_strokes(q4, qd4, q5, qd5):
     assert not np.any(np.delete(x, [3, 4, 8, 9]))          # nothing else written
 
 
-@settings(max_examples=400, deadline=None)
+@settings(max_examples=300, deadline=None)
 @given(st.sampled_from([0, 1]), st.booleans(), st.booleans(), st.floats(-0.01, 0.01),
-       st.floats(1e-4, 0.05), rate, rate, st.floats(0.0, 0.01))
+       st.floats(1e-4, 0.05), rate, rate)
 def test_write_arm_leaves_a_joint_in_its_stop_to_the_model(j, upper, model_in_stop, off, depth,
-                                                         qd, qd_model, tol):
-    """A joint the tracker holds at a stop (``off`` inside its edge, within ``tol``, or beyond)
+                                                         qd, qd_model):
+    """A joint the tracker holds at or beyond a stop (``off`` <= 0: at or beyond its edge)
     while the model's joint is in that stop keeps the model's angle and rate (its stop spring
-    carries the pressures); a model joint short of the stop, or a tracker farther than ``tol``
-    inside, is written as before (clamped to the stroke)."""
+    carries the pressures); a model joint short of the stop, or a tracker inside the stroke, is
+    written as before (clamped to the stroke)."""
     lo, hi = STROKES[j]
     sign, edge = (1.0, hi) if upper else (-1.0, lo)
     q_trk = edge - sign * off
@@ -57,10 +56,8 @@ def test_write_arm_leaves_a_joint_in_its_stop_to_the_model(j, upper, model_in_st
     js = np.zeros((2, 3))
     js[j] = (q_trk, qd, 0.0)
     js[1 - j] = (float(np.mean(STROKES[1 - j])), 0.0, 0.0)
-    tols = np.zeros(2)
-    tols[j] = tol
-    KF.write_arm(js, x, STROKES, tols)
-    at_stop = q_trk >= hi - tol if upper else q_trk <= lo + tol
+    KF.write_arm(js, x, STROKES)
+    at_stop = q_trk >= hi if upper else q_trk <= lo
     if model_in_stop and at_stop:
         assert (x[3 + j], x[8 + j]) == (before[3 + j], before[8 + j])
     else:
@@ -127,9 +124,9 @@ def test_write_arm_conserving_keeps_the_base_momentum(machine, q4, q5, q3, qd, q
     x[10:18] = np.arange(8) + 1.0
     js = np.array([[q4 + 0.001, qd4, 0.0], [q5 - 0.001, qd5, 0.0]])
     want = x.copy()
-    KF.write_arm(js, want, STROKES_215B, NO_TOL)
+    KF.write_arm(js, want, STROKES_215B)
     got = x.copy()
-    BO.write_arm_conserving(js, got, STROKES_215B, NO_TOL, machine.P)
+    BO.write_arm_conserving(js, got, STROKES_215B, machine.P)
     assert np.array_equal(got[[0, 1, 2, 3, 4, 8, 9]], want[[0, 1, 2, 3, 4, 8, 9]])
     assert np.array_equal(got[10:], x[10:])
     M = mass_matrix(got[0:5], machine.params)

@@ -363,7 +363,7 @@ def predict_covariance(Pc: Array, J: Array, dt: float, q_diag: Array) -> None:
 
 
 @njit(cache=True, nogil=True, error_model='numpy')
-def write_arm_conserving(js: Array, x: Array, strokes: Array, tol: Array, P: Array) -> None:
+def write_arm_conserving(js: Array, x: Array, strokes: Array, P: Array) -> None:
     """The arm tracker's angles and rates into x (``kalman.write_arm``), the base rates changed
     so that the base rows (q1-q3) of the generalized momentum M(q) qd (seed eq. 4) stay what
     the model had.
@@ -377,7 +377,7 @@ def write_arm_conserving(js: Array, x: Array, strokes: Array, tol: Array, P: Arr
     1-2 m/s within a second (campaign trial standard 00148: the estimate then lost at the
     lift-off)."""
     qd4, qd5 = x[8], x[9]
-    write_arm(js, x, strokes, tol)
+    write_arm(js, x, strokes)
     d4, d5 = x[8] - qd4, x[9] - qd5
     if d4 == 0.0 and d5 == 0.0:
         return

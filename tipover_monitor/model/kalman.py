@@ -97,23 +97,27 @@ def joint_update(js: Array, Jp: Array, q: Array, qd: Array, has_qd: bool, var_q:
 
 
 @njit(cache=True, nogil=True, error_model='numpy')
-def write_arm(js: Array, x: Array, strokes: Array, tol: Array) -> None:
+def write_arm(js: Array, x: Array, strokes: Array) -> None:
     """The arm tracker's angles and rates (``js[j] = q, qd, qdd``) into the state (q4, q5 at
     x[3:5], their rates at x[8:10]), each angle clamped to its cylinder's stroke
     (``strokes[j] = lo, hi`` rad) and a rate into the stop set to zero.
 
-    A joint the tracker holds at one of its stops (within ``tol[j]`` rad of it, or beyond)
-    whose model joint is in that stop keeps the model's angle and rate: the model's stop
-    spring carries what the measured pressures push against it. A cylinder held against its
-    stop (a stick fully in, a boom fully up) carries the load in the stop, and its pressures
-    (up to the relief) no longer balance the arm; clamped to the stop's edge at every sample,
-    the model's spring was relaxed, the pressures alone accelerated the model's arm at up to
-    12 rad/s^2, and the reaction rocked the modelled base off an edge while the machine stood
-    still (campaign trial standard 00021: 18 state losses at rest)."""
+    A joint the tracker holds at or beyond one of its stops whose model joint is in that stop
+    keeps the model's angle and rate: the model's stop spring carries what the measured
+    pressures push against it (where the plant's stop lies a few mrad beyond the model's, as on
+    the campaign's drawn cylinder geometries, the model's joint stays short of the plant's). A
+    cylinder held against its stop (a stick fully in, a boom fully up) carries the load in the
+    stop, and its pressures (up to the relief) no longer balance the arm; clamped to the stop's
+    edge at every sample, the model's spring was relaxed, the pressures alone accelerated the
+    model's arm at up to 12 rad/s^2, and the reaction rocked the modelled base off an edge
+    while the machine stood still (campaign trial standard 00021: 18 state losses at rest). A
+    tracker just inside the edge is written as tracked: allowing it 3 std (2.7 mrad) kept the
+    boom of standard 00532 in the model's stop 3 mrad from the plant's, which rested outside it,
+    and the state was lost four times before the lift-off."""
     for j in range(2):
         lo, hi = strokes[j, 0], strokes[j, 1]
         q, qd = js[j, 0], js[j, 1]
-        if (q >= hi - tol[j] and x[3 + j] > hi) or (q <= lo + tol[j] and x[3 + j] < lo):
+        if (q >= hi and x[3 + j] > hi) or (q <= lo and x[3 + j] < lo):
             continue
         if q < lo or q > hi:
             q = min(max(q, lo), hi)

@@ -68,7 +68,6 @@ SLOPE_CONTACT = 0.05    # each edge's share of the normal load for the IMU to mo
 IMU_ROWS = np.array([BO.Z_GYRO, BO.Z_FX, BO.Z_FZ])
 IMU_ROWS_PITCH = np.array([BO.Z_GYRO, BO.Z_FX, BO.Z_FZ, BO.Z_PITCH])
 ODOM_VAR = np.array([1e-6, 1e-6, 1e-4, 1e-4, 1e-4])   # heave, pitch, their rates and skid's
-STOP_SIGMA = 3.0        # the tracker at a stop: within this many of its angle's std
 INITIAL_STD = np.array([0.01, 0.01, 0.02, 0.02, 0.02, 1e-3, 1e-3, 0.15, 0.01])  # s at start (BO)
 
 
@@ -252,12 +251,11 @@ class StateEstimator:
 
     def _write_arm(self) -> None:
         """The arm tracker's angles and rates into x within the cylinder strokes, the base's
-        momentum kept (``base_observer.write_arm_conserving``); a joint the tracker holds at a
-        stop (within ``STOP_SIGMA`` of its angle's std) is left to the model's stop where the
-        model's joint is in it (``kalman.write_arm``)."""
+        momentum kept (``base_observer.write_arm_conserving``); a joint the tracker holds at or
+        beyond a stop is left to the model's stop where the model's joint is in it
+        (``kalman.write_arm``)."""
         assert self.x is not None
-        tol = STOP_SIGMA * np.sqrt(np.maximum(self.Jp[:, 0, 0], 0.0))
-        BO.write_arm_conserving(self.js, self.x, self.strokes, tol, self.P)
+        BO.write_arm_conserving(self.js, self.x, self.strokes, self.P)
         BO.read_base(self.x, self.s)
 
     def _use(self, s: Sample) -> None:
