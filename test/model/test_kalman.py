@@ -27,13 +27,15 @@ def test_write_arm_clamps_to_the_strokes(q4, qd4, q5, qd5):
     x[3:5] = STROKES.mean(axis=1)                           # the model's arm inside the strokes
     KF.write_arm(js, x, STROKES)
     for j, (q, qd) in enumerate(((q4, qd4), (q5, qd5))):
-        lo, hi = STROKES[j]
-        want_q = min(max(q, lo), hi)
-        into_stop = (q < lo and qd < 0.0) or (q > hi and qd > 0.0)   # beyond, moving on
-        want_qd = 0.0 if into_stop else qd
-        assert x[3 + j] == want_q
-        assert x[8 + j] == want_qd
+        assert (x[3 + j], x[8 + j]) == _clamped(q, qd, *STROKES[j])
     assert not np.any(np.delete(x, [3, 4, 8, 9]))          # nothing else written
+
+
+def _clamped(q, qd, lo, hi):
+    """write_arm's clamp to the stroke, written out: the angle within [lo, hi], a rate that
+    goes on beyond the stop zeroed."""
+    into_stop = (q < lo and qd < 0.0) or (q > hi and qd > 0.0)
+    return min(max(q, lo), hi), 0.0 if into_stop else qd
 
 
 @settings(max_examples=300, deadline=None)
@@ -63,12 +65,6 @@ def test_write_arm_leaves_a_joint_in_its_stop_to_the_model(j, upper, model_in_st
     else:
         assert (x[3 + j], x[8 + j]) == _clamped(q_trk, qd, lo, hi)
     assert (x[4 - j], x[9 - j]) == (js[1 - j, 0], 0.0)          # the other joint as tracked
-
-
-def _clamped(q, qd, lo, hi):
-    """write_arm's clamp to the stroke, written out."""
-    into_stop = (q < lo and qd < 0.0) or (q > hi and qd > 0.0)
-    return min(max(q, lo), hi), 0.0 if into_stop else qd
 
 
 finite = st.floats(-10.0, 10.0, allow_nan=False)
