@@ -40,19 +40,19 @@ def _clamped(q, qd, lo, hi):
 
 @settings(max_examples=300, deadline=None)
 @given(st.sampled_from([0, 1]), st.booleans(), st.booleans(), st.floats(-0.01, 0.01),
-       st.floats(1e-4, 0.05), rate, rate)
+       st.one_of(st.just(0.0), st.floats(1e-4, 0.05)), rate, rate)
 def test_write_arm_leaves_a_joint_in_its_stop_to_the_model(j, upper, model_in_stop, off, depth,
                                                          qd, qd_model):
     """A joint the tracker holds at or beyond a stop (``off`` <= 0: at or beyond its edge)
-    while the model's joint is in that stop keeps the model's angle and rate (its stop spring
-    carries the pressures); a model joint short of the stop, or a tracker inside the stroke, is
-    written as before (clamped to the stroke)."""
+    while the model's joint is in that stop, its edge included (``depth`` 0), keeps the model's
+    angle and rate (its stop spring carries the pressures); a model joint short of the stop, or
+    a tracker inside the stroke, is written as before (clamped to the stroke)."""
     lo, hi = STROKES[j]
     sign, edge = (1.0, hi) if upper else (-1.0, lo)
     q_trk = edge - sign * off
     x = np.zeros(18)
     x[3:5] = STROKES.mean(axis=1)
-    x[3 + j] = edge + sign * (depth if model_in_stop else -depth)
+    x[3 + j] = edge + sign * (depth if model_in_stop else -(depth + 1e-4))
     x[8 + j] = qd_model
     before = x.copy()
     js = np.zeros((2, 3))
@@ -65,6 +65,27 @@ def test_write_arm_leaves_a_joint_in_its_stop_to_the_model(j, upper, model_in_st
     else:
         assert (x[3 + j], x[8 + j]) == _clamped(q_trk, qd, lo, hi)
     assert (x[4 - j], x[9 - j]) == (js[1 - j, 0], 0.0)          # the other joint as tracked
+
+
+@pytest.mark.parametrize('upper', [False, True])
+def test_write_arm_does_not_pin_a_joint_to_the_edge_of_its_stop(upper):
+    """A tracker beyond a stop whose model joint is short of it clamps the joint to the edge;
+    at the next samples the joint, now at the edge, is the model's: it goes into the stop under
+    what pushes it there. (With a strict "beyond the edge" the clamp put it exactly on the edge
+    and every later sample clamped it there again, the stop spring relaxed under the relief
+    pressure: campaign trial standard 00034 on a perfect twin said TIPPING for 1.3 s on a
+    machine at a margin of 0.4-0.8 after the stick hit its stop.)"""
+    lo, hi = STROKES[1]
+    sign, edge = (1.0, hi) if upper else (-1.0, lo)
+    js = np.array([[float(np.mean(STROKES[0])), 0.0, 0.0], [edge + sign * 0.01, 0.0, 0.0]])
+    x = np.zeros(18)
+    x[3:5] = STROKES.mean(axis=1)
+    x[4] = edge - sign * 0.002                              # the model's stick short of the stop
+    KF.write_arm(js, x, STROKES)
+    assert x[4] == edge and x[9] == 0.0                     # clamped to the edge
+    x[4], x[9] = edge, sign * 0.05                          # exactly on the edge, moving in
+    KF.write_arm(js, x, STROKES)
+    assert (x[4], x[9]) == (edge, sign * 0.05)
 
 
 finite = st.floats(-10.0, 10.0, allow_nan=False)

@@ -113,11 +113,14 @@ def write_arm(js: Array, x: Array, strokes: Array) -> None:
     while the machine stood still (campaign trial standard 00021: 18 state losses at rest). A
     tracker just inside the edge is written as tracked: allowing it 3 std (2.7 mrad) kept the
     boom of standard 00532 in the model's stop 3 mrad from the plant's, which rested outside it,
-    and the state was lost four times before the lift-off."""
+    and the state was lost four times before the lift-off. The stop includes its edge: the
+    clamp puts a joint exactly there, and a strict "beyond the edge" then clamped it there at
+    every later sample (standard 00034, a perfect twin: the stick pinned to its edge under the
+    relief pressure, the modelled rear edge unloaded for 1.3 s at a true margin of 0.4-0.8)."""
     for j in range(2):
         lo, hi = strokes[j, 0], strokes[j, 1]
         q, qd = js[j, 0], js[j, 1]
-        if (q >= hi and x[3 + j] > hi) or (q <= lo and x[3 + j] < lo):
+        if (q >= hi and x[3 + j] >= hi) or (q <= lo and x[3 + j] <= lo):
             continue
         if q < lo or q > hi:
             q = min(max(q, lo), hi)
