@@ -73,8 +73,8 @@ def test_write_arm_does_not_pin_a_joint_to_the_edge_of_its_stop(upper):
     at the next samples the joint, now at the edge, is the model's: it goes into the stop under
     what pushes it there. (With a strict "beyond the edge" the clamp put it exactly on the edge
     and every later sample clamped it there again, the stop spring relaxed under the relief
-    pressure: campaign trial standard 00034 on a perfect twin said TIPPING for 1.3 s on a
-    machine at a margin of 0.4-0.8 after the stick hit its stop.)"""
+    pressure: seen on campaign trial standard 00034, a perfect twin, after the stick's stop
+    impact.)"""
     lo, hi = STROKES[1]
     sign, edge = (1.0, hi) if upper else (-1.0, lo)
     js = np.array([[float(np.mean(STROKES[0])), 0.0, 0.0], [edge + sign * 0.01, 0.0, 0.0]])

@@ -115,8 +115,8 @@ def write_arm(js: Array, x: Array, strokes: Array) -> None:
     boom of standard 00532 in the model's stop 3 mrad from the plant's, which rested outside it,
     and the state was lost four times before the lift-off. The stop includes its edge: the
     clamp puts a joint exactly there, and a strict "beyond the edge" then clamped it there at
-    every later sample (standard 00034, a perfect twin: the stick pinned to its edge under the
-    relief pressure, the modelled rear edge unloaded for 1.3 s at a true margin of 0.4-0.8)."""
+    every later sample, its stop spring relaxed under the relief pressure (seen on standard
+    00034, a perfect twin, as the stick pinned to its edge after its stop impact)."""
     for j in range(2):
         lo, hi = strokes[j, 0], strokes[j, 1]
         q, qd = js[j, 0], js[j, 1]
