@@ -78,9 +78,11 @@ def test_state_follows_the_topics_and_goes_stale(launch_process):
         assert s['age']['risk'] < 0.5
         feeder.pause()
         t0 = time.monotonic()
-        s = wait_state(url, lambda s: s['level_name'] == 'STALE', 5.0)
+        # every input ages out on its own clock (the joints may be a few ms younger than the
+        # risk): wait for both, then check the risk's numbers are gone, not kept
+        s = wait_state(url, lambda s: s['level_name'] == 'STALE' and s['machine'] is None, 5.0)
         took = time.monotonic() - t0
-        assert s['risk'] is None and s['risk_no_data'] and s['machine'] is None
+        assert s['risk'] is None and s['risk_no_data']
         assert took < 0.5 + 1.5, f'STALE only {took:.2f} s after the topics stopped'
     finally:
         feeder.close()
