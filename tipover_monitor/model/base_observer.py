@@ -63,6 +63,9 @@ COV_STEP = 1e-3                  # s: longest step of the covariance propagation
 ALL_STATES = np.ones(N_S, dtype=np.bool_)
 BASE_STATES = np.array([i < N_BASE for i in range(N_S)])
 MAX_INFLATION = 25.0             # largest covariance inflation of one IMU update
+# largest heave (m) and pitch (rad) step of one inflated IMU update (beyond: an outlier)
+MAX_INFLATED_STEP_Q2 = 5e-3
+MAX_INFLATED_STEP_Q3 = 5e-3
 # largest std of each filter state: heave 5 cm, pitch 0.05 rad, skid 1 m/s, heave rate 0.5 m/s,
 # pitch rate 0.5 rad/s, bristles 2 mm, slope 0.3 rad, gyro bias 0.05 rad/s
 MAX_STD = (0.05, 0.05, 1.0, 0.5, 0.5, 2e-3, 2e-3, 0.3, 0.05)
@@ -284,7 +287,12 @@ def imu_update(x: Array, s: Array, Pc: Array, J: Array, qdd: Array, z: Array, ro
     update leaves the slope and the gyro bias alone (consider states): a violent moment must
     not move what is constant. Beyond
     ``MAX_INFLATION`` x ``gate`` the sample is an outlier the linearisation cannot absorb (an
-    impact spike the model's timing misses): skipped."""
+    impact spike the model's timing misses): skipped. So is an inflated update that would move
+    the heave by more than :data:`MAX_INFLATED_STEP_Q2` or the pitch by more than
+    :data:`MAX_INFLATED_STEP_Q3` in one sample: a drift the fading memory is there for builds up
+    over many samples and is taken back by many small corrections, while a correction that large
+    at once comes from an accelerometer spike read as a displacement (an end-stop or a release
+    transient the model times differently); state and covariance stay as they were."""
     h = np.empty(4)
     H = np.empty((4, N_S))
     imu_h_and_jacobian(s, qdd, J, r_x, r_z, g, h, H)
@@ -297,6 +305,8 @@ def imu_update(x: Array, s: Array, Pc: Array, J: Array, qdd: Array, z: Array, ro
             Hm[i, k] = H[rows[i], k]
     nis = kalman_update(s, Pc, y, Hm, var, gate, mask)
     if gate < nis <= gate * MAX_INFLATION:
+        s0 = s.copy()
+        P0 = Pc.copy()
         r = math.sqrt(min(nis / gate, MAX_INFLATION))
         for i in range(N_BASE):
             for j in range(N_S):
@@ -304,6 +314,10 @@ def imu_update(x: Array, s: Array, Pc: Array, J: Array, qdd: Array, z: Array, ro
                 Pc[j, i] *= r
         bound_covariance(Pc)
         kalman_update(s, Pc, y, Hm, var, math.inf, BASE_STATES)
+        if (abs(s[S_Q2] - s0[S_Q2]) > MAX_INFLATED_STEP_Q2
+                or abs(s[S_Q3] - s0[S_Q3]) > MAX_INFLATED_STEP_Q3):
+            s[:] = s0
+            Pc[:, :] = P0
     write_base(s, x)
     return nis
 
