@@ -1,8 +1,9 @@
 # SPDX-License-Identifier: Apache-2.0
 """The IMU update of the base filter (``base_observer.imu_update``) against the filter written
 out in numpy: a sample inside the gate is the plain Kalman update; one past the gate is applied
-with the fading-memory inflation unless it would step the heave or the pitch further than one
-sample can (then state and covariance stay); one past ``MAX_INFLATION`` x gate is skipped."""
+with the fading-memory inflation unless, both edges bearing, it would step the heave or the
+pitch further than one sample can (then state and covariance stay); one past
+``MAX_INFLATION`` x gate is skipped."""
 
 from __future__ import annotations
 
@@ -67,7 +68,9 @@ def reference(s, Pc, y, H, var, gate, mask):
         S = H @ Pi @ H.T + np.diag(var)
         K = Pi @ H.T @ np.linalg.inv(S) * BO.BASE_STATES[:, None]
         ds = K @ y
-        if abs(ds[BO.S_Q2]) > BO.MAX_INFLATED_STEP_Q2 or abs(ds[BO.S_Q3]) > BO.MAX_INFLATED_STEP_Q3:
+        big = (abs(ds[BO.S_Q2]) > BO.MAX_INFLATED_STEP_Q2
+               or abs(ds[BO.S_Q3]) > BO.MAX_INFLATED_STEP_Q3)
+        if big and mask[BO.S_SLOPE]:          # both edges bear: a spike, not a drift
             return s, Pc, nis
         Pc = Pi
     else:
@@ -96,18 +99,20 @@ def test_imu_update_is_the_gated_inflated_kalman_update(setup, y_log, scale_log,
     assert np.array_equal(x[list(BO.X_OF_S)], s[:BO.N_BASE])    # the base written back into x
 
 
-def test_one_sample_cannot_step_the_pitch_further_than_the_limit(setup):
+def test_one_sample_cannot_step_the_pitch_further_than_the_limit_while_both_edges_bear(setup):
     """The same past-the-gate pitch innovation: a small one is applied in full (the filter
-    re-locks), ten times it is not applied at all (a spike, not a drift)."""
+    re-locks); ten times it is not applied at all while both edges bear (a spike, not a drift),
+    and applied with an edge unloaded (the re-lock of a landing)."""
     x0, s0, J, qdd, h, H = setup
     rows, var = np.array([BO.Z_PITCH]), np.array([1e-10])
-    for y, moved in ((-0.8 * BO.MAX_INFLATED_STEP_Q3, True),
-                     (-8.0 * BO.MAX_INFLATED_STEP_Q3, False)):
+    for y, mask, moved in ((-0.8 * BO.MAX_INFLATED_STEP_Q3, BO.ALL_STATES, True),
+                           (-8.0 * BO.MAX_INFLATED_STEP_Q3, BO.ALL_STATES, False),
+                           (-8.0 * BO.MAX_INFLATED_STEP_Q3, BO.BASE_STATES, True)):
         sd = abs(y) / math.sqrt(5.0 * GATE)               # nis = 5 gate: inflated
         Pc0 = covariance([1e-4, sd, 0.01, 0.01, 0.01, 1e-5, 1e-5, 1e-6, 1e-6], 0.0)
         x, s, Pc = x0.copy(), s0.copy(), Pc0.copy()
         nis = BO.imu_update(x, s, Pc, J, qdd, np.array([h[BO.Z_PITCH] + y]), rows, var,
-                            R_X, R_Z, G, GATE, BO.ALL_STATES)
+                            R_X, R_Z, G, GATE, mask)
         assert GATE < nis < GATE * BO.MAX_INFLATION
         step = s[BO.S_Q3] - s0[BO.S_Q3]
         if moved:
@@ -115,4 +120,3 @@ def test_one_sample_cannot_step_the_pitch_further_than_the_limit(setup):
         else:
             assert np.array_equal(s, s0) and np.array_equal(Pc, Pc0)
             assert np.array_equal(x, x0)
-

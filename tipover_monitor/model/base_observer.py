@@ -287,12 +287,16 @@ def imu_update(x: Array, s: Array, Pc: Array, J: Array, qdd: Array, z: Array, ro
     update leaves the slope and the gyro bias alone (consider states): a violent moment must
     not move what is constant. Beyond
     ``MAX_INFLATION`` x ``gate`` the sample is an outlier the linearisation cannot absorb (an
-    impact spike the model's timing misses): skipped. So is an inflated update that would move
-    the heave by more than :data:`MAX_INFLATED_STEP_Q2` or the pitch by more than
-    :data:`MAX_INFLATED_STEP_Q3` in one sample: a drift the fading memory is there for builds up
-    over many samples and is taken back by many small corrections, while a correction that large
-    at once comes from an accelerometer spike read as a displacement (an end-stop or a release
-    transient the model times differently); state and covariance stay as they were."""
+    impact spike the model's timing misses): skipped. So is, while both edges bear (``mask``
+    :data:`ALL_STATES`), an inflated update that would move the heave by more than
+    :data:`MAX_INFLATED_STEP_Q2` or the pitch by more than :data:`MAX_INFLATED_STEP_Q3` in one
+    sample: on its springs the base cannot be that far from where the model has it without the
+    model's own forces saying so, so a correction that large at once is an accelerometer spike
+    read as a displacement (an end-stop or a release transient the model times differently);
+    state and covariance stay as they were. With an edge unloaded nothing ties the modelled base
+    to the ground, and a large correction is the re-lock of a landing the model met late or
+    early: applied (skipping it too kept a modelled base hopping on its front edge for 35 s at
+    rest in campaign trial standard 00021, its gyro bias run away to 14 mrad/s)."""
     h = np.empty(4)
     H = np.empty((4, N_S))
     imu_h_and_jacobian(s, qdd, J, r_x, r_z, g, h, H)
@@ -314,8 +318,8 @@ def imu_update(x: Array, s: Array, Pc: Array, J: Array, qdd: Array, z: Array, ro
                 Pc[j, i] *= r
         bound_covariance(Pc)
         kalman_update(s, Pc, y, Hm, var, math.inf, BASE_STATES)
-        if (abs(s[S_Q2] - s0[S_Q2]) > MAX_INFLATED_STEP_Q2
-                or abs(s[S_Q3] - s0[S_Q3]) > MAX_INFLATED_STEP_Q3):
+        if mask[S_SLOPE] and (abs(s[S_Q2] - s0[S_Q2]) > MAX_INFLATED_STEP_Q2
+                              or abs(s[S_Q3] - s0[S_Q3]) > MAX_INFLATED_STEP_Q3):
             s[:] = s0
             Pc[:, :] = P0
     write_base(s, x)
