@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+import logging
 import os
 import time
 from typing import Any, TypeVar
@@ -53,6 +54,13 @@ def _in_process(fn: Callable[[Any], Any], items: Sequence[Any], names: Sequence[
         info.interrupted = True
     info.wall_s = time.perf_counter() - t0
     return out
+
+
+def quiet_worker_shutdown() -> None:
+    """On a worker of our own LocalCluster once the run is over: a heartbeat that meets the
+    scheduler already closed is logged as an ERROR with its traceback (dask/distributed#7192,
+    seen on 2 of 3 campaign runs of 2026-12-17); after the last result it is no error."""
+    logging.getLogger('distributed.worker').setLevel(logging.CRITICAL)
 
 
 def _on_dask(fn: Callable[[Any], Any], items: Sequence[Any], names: Sequence[str],
@@ -98,6 +106,11 @@ def _on_dask(fn: Callable[[Any], Any], items: Sequence[Any], names: Sequence[str
         info.wall_s = time.perf_counter() - t0
     finally:
         if client is not None:
+            if cluster is not None:          # our own workers only, never a user's cluster
+                try:
+                    client.run(quiet_worker_shutdown)
+                except Exception:            # noqa: BLE001 (closing anyway)
+                    pass
             client.close()
         if cluster is not None:
             cluster.close()

@@ -3,7 +3,7 @@
 mu_c 0.03), and on a slope of 0.033 rad a fast arm motion starts the whole machine sliding
 downhill (the truth: 135 mm at up to 0.26 m/s). Campaign trial standard 00148, written out
 here so that it does not move with the campaign file: before the estimator kept the base's
-momentum when it wrote the arm tracker's rates (``base_observer.write_arm_conserving``), the
+momentum when it wrote the arm tracker's rates (``kalman.write_arm_conserving``), the
 modelled skid ran to 1.6 m/s, past the estimator's 2 m/s plausibility bound at the very
 instant the rear edge left the ground: the monitor said STALE then, instead of a warning."""
 

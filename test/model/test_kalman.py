@@ -132,7 +132,6 @@ def test_write_arm_conserving_keeps_the_base_momentum(machine, q4, q5, q3, qd, q
     """The arm is written as ``write_arm`` writes it, only the base rates change besides, and
     the base rows of M qd (M from eq. 5's trace formulation, ``dynamics_reference``, at the
     written pose) are what they were with the model's arm rates."""
-    from tipover_monitor.model import base_observer as BO
     from tipover_monitor.model.dynamics_reference import mass_matrix
 
     x = np.zeros(18)
@@ -143,7 +142,7 @@ def test_write_arm_conserving_keeps_the_base_momentum(machine, q4, q5, q3, qd, q
     want = x.copy()
     KF.write_arm(js, want, STROKES_215B)
     got = x.copy()
-    BO.write_arm_conserving(js, got, STROKES_215B, machine.P)
+    KF.write_arm_conserving(js, got, STROKES_215B, machine.P)
     assert np.array_equal(got[[0, 1, 2, 3, 4, 8, 9]], want[[0, 1, 2, 3, 4, 8, 9]])
     assert np.array_equal(got[10:], x[10:])
     M = mass_matrix(got[0:5], machine.params)

@@ -109,7 +109,7 @@ def _stuck_estimator(machine, truth):
     """An estimator at rest on ``truth``, then put on the front edge (rear 10 mm up, pitched
     4 mrad more). Where CI's pick-and-place once left it (4.5 mm, 2 mrad) the model now falls
     back by itself within 0.4 s: the estimator keeps the base's momentum when it writes the
-    arm tracker's rates (``base_observer.write_arm_conserving``)."""
+    arm tracker's rates (``kalman.write_arm_conserving``)."""
     est = StateEstimator(machine, 5000.0, CFG)
     for k in range(20):
         for s in _samples(truth, k * 0.01):

@@ -47,8 +47,7 @@ import numpy as np
 from . import packing as K
 from ._jit import Array
 from .integrator import StepWork, make_step_work_nb, ros2_step
-from .kalman import kalman_update, write_arm
-from .planar_dynamics import mcg, solve_spd
+from .kalman import kalman_update
 from .rhs import AUX_QDD, N_AUX, RhsWork, make_work_nb, rhs
 
 S_Q2, S_Q3, S_QD1, S_QD2, S_QD3, S_ZR, S_ZF, S_SLOPE, S_BG = range(9)
@@ -282,21 +281,18 @@ def imu_update(x: Array, s: Array, Pc: Array, J: Array, qdd: Array, z: Array, ro
 
     An innovation beyond ``gate`` means the model has drifted from the plant faster than its
     process noise allows (a sliding or hopping base, an end-stop impact): the base dynamic
-    states' covariance is inflated by nis / gate (fading memory) and the update applied then,
-    so the filter re-locks on the IMU instead of running away on the model alone; such an
-    update leaves the slope and the gyro bias alone (consider states): a violent moment must
-    not move what is constant. Beyond
-    ``MAX_INFLATION`` x ``gate`` the sample is an outlier the linearisation cannot absorb (an
-    impact spike the model's timing misses): skipped. So is, while both edges bear (``mask``
-    :data:`ALL_STATES`), an inflated update that would move the heave by more than
-    :data:`MAX_INFLATED_STEP_Q2` or the pitch by more than :data:`MAX_INFLATED_STEP_Q3` in one
-    sample: on its springs the base cannot be that far from where the model has it without the
-    model's own forces saying so, so a correction that large at once is an accelerometer spike
-    read as a displacement (an end-stop or a release transient the model times differently);
-    state and covariance stay as they were. With an edge unloaded nothing ties the modelled base
-    to the ground, and a large correction is the re-lock of a landing the model met late or
-    early: applied (skipping it too kept a modelled base hopping on its front edge for 35 s at
-    rest in campaign trial standard 00021, its gyro bias run away to 14 mrad/s)."""
+    states' covariance is inflated by nis / gate (fading memory) and the update applied then
+    (the filter re-locks on the IMU), leaving the slope and the gyro bias alone (consider
+    states: a violent moment must not move what is constant). Beyond ``MAX_INFLATION`` x
+    ``gate`` the sample is an outlier the linearisation cannot absorb: skipped. So is, while
+    both edges bear (``mask`` :data:`ALL_STATES`), an inflated update that would step the heave
+    by more than :data:`MAX_INFLATED_STEP_Q2` or the pitch by more than
+    :data:`MAX_INFLATED_STEP_Q3`: on its springs the base cannot be that far from the model's
+    without the model's forces saying so; that is an accelerometer spike read as a displacement
+    (an end-stop or release transient the model times differently). With an edge unloaded
+    nothing ties the base to the ground and a large correction re-locks a landing the model met
+    late: applied (the limit there kept campaign trial standard 00021's modelled base hopping
+    on an edge for 35 s at rest, its gyro bias run away to 14 mrad/s)."""
     h = np.empty(4)
     H = np.empty((4, N_S))
     imu_h_and_jacobian(s, qdd, J, r_x, r_z, g, h, H)
@@ -378,33 +374,3 @@ def predict_covariance(Pc: Array, J: Array, dt: float, q_diag: Array) -> None:
         for i in range(N_S):
             for j in range(N_S):
                 Pc[i, j] = 0.5 * (Pn[i, j] + Pn[j, i])
-
-
-@njit(cache=True, nogil=True, error_model='numpy')
-def write_arm_conserving(js: Array, x: Array, strokes: Array, P: Array) -> None:
-    """The arm tracker's angles and rates into x (``kalman.write_arm``), the base rates changed
-    so that the base rows (q1-q3) of the generalized momentum M(q) qd (seed eq. 4) stay what
-    the model had.
-
-    Between two samples the model's arm moves under the measured pressures; where it moves
-    otherwise than the tracker says (a payload or a pressure a little off, a sample late), the
-    model's base took the reaction of the model's arm. The cylinders act on q4 and q5 alone,
-    so they leave the base rows of M qd unchanged: correcting the arm's rates with the base's
-    held (``kalman.write_arm`` alone) keeps the reaction to an arm motion that did not happen,
-    and on the seed's low friction (mu_s 0.05) a standing machine's modelled skid ran away to
-    1-2 m/s within a second (campaign trial standard 00148: the estimate then lost at the
-    lift-off)."""
-    qd4, qd5 = x[8], x[9]
-    write_arm(js, x, strokes)
-    d4, d5 = x[8] - qd4, x[9] - qd5
-    if d4 == 0.0 and d5 == 0.0:
-        return
-    M = np.empty((5, 5))
-    mcg(x[0:5], x[5:10], P, np.empty((7, 2)), M, np.empty(5), np.empty(5))
-    b = np.empty(3)
-    for i in range(3):
-        b[i] = -(M[i, 3] * d4 + M[i, 4] * d5)
-    dqb = np.empty(3)
-    if solve_spd(M, b, 3, dqb, np.empty((5, 5)), np.empty(5)):
-        for i in range(3):
-            x[5 + i] += dqb[i]

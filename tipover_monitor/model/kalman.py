@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
-"""Kalman filter algebra of the estimator (compiled), and the arm tracker: a
-constant-acceleration filter per joint on the measured angles (and controller rates)."""
+"""Kalman filter algebra of the estimator (compiled), the arm tracker (a
+constant-acceleration filter per joint on the measured angles and controller rates) and its
+write-back into the model's state."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ from numba import njit
 import numpy as np
 
 from ._jit import Array
+from .planar_dynamics import mcg, solve_spd
 
 ALL3 = np.array([True, True, True])
 
@@ -148,3 +150,33 @@ def state_problem(x: Array, Pc: Array, max_rate: float, max_pitch: float,
     if abs(x[2]) > max_pitch or not 0.0 < x[1] < max_heave:
         return 3
     return 0
+
+
+@njit(cache=True, nogil=True, error_model='numpy')
+def write_arm_conserving(js: Array, x: Array, strokes: Array, P: Array) -> None:
+    """The arm tracker's angles and rates into x (``kalman.write_arm``), the base rates changed
+    so that the base rows (q1-q3) of the generalized momentum M(q) qd (seed eq. 4) stay what
+    the model had.
+
+    Between two samples the model's arm moves under the measured pressures; where it moves
+    otherwise than the tracker says (a payload or a pressure a little off, a sample late), the
+    model's base took the reaction of the model's arm. The cylinders act on q4 and q5 alone,
+    so they leave the base rows of M qd unchanged: correcting the arm's rates with the base's
+    held (``kalman.write_arm`` alone) keeps the reaction to an arm motion that did not happen,
+    and on the seed's low friction (mu_s 0.05) a standing machine's modelled skid ran away to
+    1-2 m/s within a second (campaign trial standard 00148: the estimate then lost at the
+    lift-off)."""
+    qd4, qd5 = x[8], x[9]
+    write_arm(js, x, strokes)
+    d4, d5 = x[8] - qd4, x[9] - qd5
+    if d4 == 0.0 and d5 == 0.0:
+        return
+    M = np.empty((5, 5))
+    mcg(x[0:5], x[5:10], P, np.empty((7, 2)), M, np.empty(5), np.empty(5))
+    b = np.empty(3)
+    for i in range(3):
+        b[i] = -(M[i, 3] * d4 + M[i, 4] * d5)
+    dqb = np.empty(3)
+    if solve_spd(M, b, 3, dqb, np.empty((5, 5)), np.empty(5)):
+        for i in range(3):
+            x[5 + i] += dqb[i]

@@ -251,11 +251,11 @@ class StateEstimator:
 
     def _write_arm(self) -> None:
         """The arm tracker's angles and rates into x within the cylinder strokes, the base's
-        momentum kept (``base_observer.write_arm_conserving``); a joint the tracker holds at or
+        momentum kept (``kalman.write_arm_conserving``); a joint the tracker holds at or
         beyond a stop is left to the model's stop where the model's joint is in it
         (``kalman.write_arm``)."""
         assert self.x is not None
-        BO.write_arm_conserving(self.js, self.x, self.strokes, self.P)
+        KF.write_arm_conserving(self.js, self.x, self.strokes, self.P)
         BO.read_base(self.x, self.s)
 
     def _use(self, s: Sample) -> None:
