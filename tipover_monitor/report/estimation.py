@@ -121,6 +121,7 @@ def main(argv: list[str] | None = None) -> int:
 
     out = Path(args.out)
     figs = out / 'figures'
+    rev = git_rev()         # the code that ran: before this run rewrites any tracked figure
     try:
         figs.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
@@ -144,7 +145,7 @@ def main(argv: list[str] | None = None) -> int:
     if res['plants']:
         written.append(plot_plants(res['plants'], figs))
     md = write_markdown(out / 'estimation.md', res, written, live=live,
-                        rev=git_rev(), runtime=log.elapsed, quick=args.quick,
+                        rev=rev, runtime=log.elapsed, quick=args.quick,
                         date=_dt.date.today().isoformat())
     log.done(f'{md} and {len(written)} figures')
     print(f'estimation_report: wrote {md} ({log.elapsed:.0f} s)')

@@ -66,6 +66,7 @@ def main(argv: list[str] | None = None) -> int:
 
     grids = QUICK if args.quick else FULL
     out = Path(args.out)
+    rev = git_rev()         # the code that ran: before this run rewrites any tracked figure
     (out / 'figures').mkdir(parents=True, exist_ok=True)
     log = Progress(N_STAGES)
     print(f'validation report ({grids.name}) -> {out}/validation.md', flush=True)
@@ -87,7 +88,7 @@ def main(argv: list[str] | None = None) -> int:
     cmd = 'python -m tipover_monitor.report.validation --out docs' + (' --quick' if args.quick
                                                                        else '')
     info = RunInfo(command=cmd, date=_dt.datetime.now(_dt.UTC).strftime('%Y-%m-%d %H:%M UTC'),
-                   rev=git_rev(), runtime=log.elapsed, stage_times=dict(log.stage_times))
+                   rev=rev, runtime=log.elapsed, stage_times=dict(log.stage_times))
     path = write(out, render(info, grids, scen, res, figs, claims, model_issues(pnp, charts)))
     for c in claims:
         log.info(f'{c.verdict:>20s}: {c.claim[:70]}')
