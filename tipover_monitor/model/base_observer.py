@@ -62,9 +62,6 @@ COV_STEP = 1e-3                  # s: longest step of the covariance propagation
 ALL_STATES = np.ones(N_S, dtype=np.bool_)
 BASE_STATES = np.array([i < N_BASE for i in range(N_S)])
 MAX_INFLATION = 25.0             # largest covariance inflation of one IMU update
-# largest heave (m) and pitch (rad) step of one inflated IMU update (beyond: an outlier)
-MAX_INFLATED_STEP_Q2 = 5e-3
-MAX_INFLATED_STEP_Q3 = 5e-3
 # largest std of each filter state: heave 5 cm, pitch 0.05 rad, skid 1 m/s, heave rate 0.5 m/s,
 # pitch rate 0.5 rad/s, bristles 2 mm, slope 0.3 rad, gyro bias 0.05 rad/s
 MAX_STD = (0.05, 0.05, 1.0, 0.5, 0.5, 2e-3, 2e-3, 0.3, 0.05)
@@ -272,7 +269,7 @@ def imu_h_and_jacobian(s: Array, qdd0: Array, J: Array, r_x: float, r_z: float, 
 @njit(cache=True, nogil=True, error_model='numpy')
 def imu_update(x: Array, s: Array, Pc: Array, J: Array, qdd: Array, z: Array, rows: Array,
                var: Array, r_x: float, r_z: float, g: float, gate: float,
-               mask: Array) -> float:
+               mask: Array, step_q2: float = 0.0, step_q3: float = 0.0) -> float:
     """Kalman update with an IMU sample: measured z (m,) of the h rows ``rows`` (Z_*), their
     variances; writes the base back into x. Returns the normalized innovation squared.
     ``mask`` (N_S,) are the states the sample may move: :data:`ALL_STATES` while both edges
@@ -284,15 +281,14 @@ def imu_update(x: Array, s: Array, Pc: Array, J: Array, qdd: Array, z: Array, ro
     states' covariance is inflated by nis / gate (fading memory) and the update applied then
     (the filter re-locks on the IMU), leaving the slope and the gyro bias alone (consider
     states: a violent moment must not move what is constant). Beyond ``MAX_INFLATION`` x
-    ``gate`` the sample is an outlier the linearisation cannot absorb: skipped. So is, while
-    both edges bear (``mask`` :data:`ALL_STATES`), an inflated update that would step the heave
-    by more than :data:`MAX_INFLATED_STEP_Q2` or the pitch by more than
-    :data:`MAX_INFLATED_STEP_Q3`: on its springs the base cannot be that far from the model's
-    without the model's forces saying so; that is an accelerometer spike read as a displacement
-    (an end-stop or release transient the model times differently). With an edge unloaded
-    nothing ties the base to the ground and a large correction re-locks a landing the model met
-    late: applied (the limit there kept campaign trial standard 00021's modelled base hopping
-    on an edge for 35 s at rest, its gyro bias run away to 14 mrad/s)."""
+    ``gate`` the sample is an outlier the linearisation cannot absorb: skipped. With
+    ``step_q2`` / ``step_q3`` > 0 so is, while both edges bear (``mask`` :data:`ALL_STATES`),
+    an inflated update that would step the heave by more than ``step_q2`` (m) or the pitch by
+    more than ``step_q3`` (rad): read as an accelerometer spike (an end-stop or release
+    transient the model times differently), not a drift; with an edge unloaded a large
+    correction re-locks a landing and is applied (the limit there too kept campaign trial
+    standard 00021's modelled base hopping on an edge for 35 s at rest). The estimator passes
+    ``EstimatorConfig.inflated_step_heave`` / ``inflated_step_pitch`` (5 mm, 5 mrad)."""
     h = np.empty(4)
     H = np.empty((4, N_S))
     imu_h_and_jacobian(s, qdd, J, r_x, r_z, g, h, H)
@@ -314,8 +310,8 @@ def imu_update(x: Array, s: Array, Pc: Array, J: Array, qdd: Array, z: Array, ro
                 Pc[j, i] *= r
         bound_covariance(Pc)
         kalman_update(s, Pc, y, Hm, var, math.inf, BASE_STATES)
-        if mask[S_SLOPE] and (abs(s[S_Q2] - s0[S_Q2]) > MAX_INFLATED_STEP_Q2
-                              or abs(s[S_Q3] - s0[S_Q3]) > MAX_INFLATED_STEP_Q3):
+        if mask[S_SLOPE] and ((0.0 < step_q2 < abs(s[S_Q2] - s0[S_Q2]))
+                              or (0.0 < step_q3 < abs(s[S_Q3] - s0[S_Q3]))):
             s[:] = s0
             Pc[:, :] = P0
     write_base(s, x)

@@ -313,7 +313,8 @@ class StateEstimator:
         nis = BO.imu_update(self.x, self.s, self.Pc, self._J, self._qdd, np.array(z), rows,
                             np.array(var), cfg.imu_position[0], cfg.imu_position[1],
                             self._g, cfg.gate_nis,
-                            BO.ALL_STATES if bearing else BO.BASE_STATES)
+                            BO.ALL_STATES if bearing else BO.BASE_STATES,
+                            cfg.inflated_step_heave, cfg.inflated_step_pitch)
         BO.clamp_bristles(self.s, self.x, self.z_max)
         self.last_nis = nis
         self.n_imu += 1

@@ -63,6 +63,15 @@ class EstimatorConfig(Settings):
     gate_nis: float = setting(40.0, unit='1', lo=1.0, hi=1e6,
                               description='IMU updates with a normalized innovation above this '
                               'are outliers (skipped, counted)')
+    inflated_step_heave: float = setting(
+        5e-3, unit='m', lo=0.0, hi=1.0,
+        description='An inflated IMU update (past gate_nis) that would step the heave by more '
+        'than this in one sample while both edges bear is left out as a spike (0: no limit)',
+        source='whole standard and stress campaigns, 2026-12-17: state losses before a lift-off '
+        '54 -> 6 and 32 -> 3 against no limit, detection and leads unchanged (docs/campaigns.md)')
+    inflated_step_pitch: float = setting(
+        5e-3, unit='rad', lo=0.0, hi=1.0,
+        description='The same for the base pitch (0: no limit)')
     model_step: float = setting(2e-3, unit='s', lo=2e-4, hi=5e-3, read_only=True,
                                 description='Longest model step between samples')
     payload_time_constant: float = setting(3.0, unit='s', lo=0.1, hi=60.0, read_only=True,
