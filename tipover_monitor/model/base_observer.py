@@ -301,8 +301,10 @@ def imu_update(x: Array, s: Array, Pc: Array, J: Array, qdd: Array, z: Array, ro
             Hm[i, k] = H[rows[i], k]
     nis = kalman_update(s, Pc, y, Hm, var, gate, mask)
     if gate < nis <= gate * MAX_INFLATION:
-        s0 = s.copy()
-        P0 = Pc.copy()
+        limited = mask[S_SLOPE] and (step_q2 > 0.0 or step_q3 > 0.0)   # both edges bear
+        if limited:
+            s0 = s.copy()
+            P0 = Pc.copy()
         r = math.sqrt(min(nis / gate, MAX_INFLATION))
         for i in range(N_BASE):
             for j in range(N_S):
@@ -310,8 +312,8 @@ def imu_update(x: Array, s: Array, Pc: Array, J: Array, qdd: Array, z: Array, ro
                 Pc[j, i] *= r
         bound_covariance(Pc)
         kalman_update(s, Pc, y, Hm, var, math.inf, BASE_STATES)
-        if mask[S_SLOPE] and ((0.0 < step_q2 < abs(s[S_Q2] - s0[S_Q2]))
-                              or (0.0 < step_q3 < abs(s[S_Q3] - s0[S_Q3]))):
+        if limited and ((0.0 < step_q2 < abs(s[S_Q2] - s0[S_Q2]))
+                        or (0.0 < step_q3 < abs(s[S_Q3] - s0[S_Q3]))):
             s[:] = s0
             Pc[:, :] = P0
     write_base(s, x)
