@@ -13,6 +13,12 @@ else this shared machine runs) and the run's speed (simulated s per wall s).
 Then the cost of one predictor cycle with the limit search alone: states recorded from the
 aggressive run with the limiter, ``compute()`` timed on them with the ensemble on and off.
 
+With ``--bounds``, what any limiter could deliver on each scenario
+(``tipover_monitor/harness/delivery_bound.py``: the largest uniform share of the operator's
+command, and the best single cut by an oracle that knows the future), against issue 12's
+5 mm lift bound and against the limiter's own admissibility (margin >= ``safe_margin``, on the
+scenario's payload and on the ensemble's heavier one), beside the limiter's motion delivered.
+
 No assertions: it measures and prints. ``--json PATH`` also writes every number; ``--no-pin``
 does not pin the process to one CPU (by default it runs on the last CPU it may use).
 """
@@ -47,7 +53,7 @@ def run_pair(scen: str) -> dict[str, Any]:
     lim = run_closed_loop(scen, limiter=True)
     t_cut = lim.first_intervention()
     t_from = t_cut if math.isfinite(t_cut) else lim.t_start
-    out = {}
+    out: dict[str, Any] = {}
     for name, r in (('off', free), ('on', lim)):
         row = r.summary()
         sim = float(r.t[-1]) if r.t.size else 0.0
@@ -127,6 +133,37 @@ def cycle_cost(n_states: int) -> dict[str, Any]:
     return out
 
 
+def bounds(scen: str, delivered: float | None) -> dict[str, Any]:
+    """The delivery references of one scenario (module docstring) and the limiter's figure."""
+    from tipover_monitor.harness.delivery_bound import Criterion, delivery_bound
+    from tipover_monitor.model.scenario import load_scenario
+    from tipover_monitor.monitor.limit_search import LimitSearchConfig
+
+    cfg = LimitSearchConfig()
+    sc = load_scenario(scen)
+    pay = float(sc.payload or 0.0)
+    heavy = math.ceil(max(pay * (1 + cfg.payload_spread), pay + cfg.payload_spread_min)
+                      / cfg.payload_step) * cfg.payload_step
+    out: dict[str, Any] = {'limiter': delivered, 'heavy_payload_kg': heavy}
+    for key, crit, p in (('lift_5mm', Criterion(), None),
+                         ('margin', Criterion(min_margin=cfg.safe_margin), None),
+                         ('margin_heavy', Criterion(min_margin=cfg.safe_margin), heavy)):
+        b = delivery_bound(sc, crit, payload=p)
+        out[key] = {'uniform': b.s_uniform, 'cut': b.s_cut, 'cut_at_s': b.cut_at_s,
+                    'cut_rate': b.cut_rate}
+    return out
+
+
+def print_bounds(name: str, b: dict[str, Any]) -> None:
+    def pc(v: float | None) -> str:
+        return _fmt(None if v is None else 100 * v, '.0f', 5) + ' %'
+
+    print(f'{name[:22]:22s} {pc(b["limiter"])}  ' + '  '.join(
+        f'{pc(b[k]["uniform"])} {pc(b[k]["cut"])}' for k in ('lift_5mm', 'margin',
+                                                               'margin_heavy'))
+        + f'  ({b["heavy_payload_kg"]:.0f} kg)')
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--scenario', nargs='+', default=DEFAULT,
@@ -138,6 +175,9 @@ def main(argv: list[str] | None = None) -> int:
                     help='also draw the closed loop of the aggressive run (normal forces, '
                     'commands, limits over time, without and with the limiter) into this PNG')
     ap.add_argument('--no-pin', action='store_true', help='do not pin to one CPU')
+    ap.add_argument('--bounds', action='store_true',
+                    help='also measure what any limiter could deliver on each scenario (a '
+                    'few minutes)')
     args = ap.parse_args(argv)
     if not args.no_pin and hasattr(os, 'sched_setaffinity'):
         cpu = max(os.sched_getaffinity(0))
@@ -154,6 +194,15 @@ def main(argv: list[str] | None = None) -> int:
           's from the profile start; margin: true min load-transfer margin; osc: rear normal '
           'force about its 1 s mean from the first intervention; p50/p99/max: CPU ms of a '
           'predictor cycle incl. the limit search; x RT: closed loop, simulated s per wall s)')
+    if args.bounds:
+        print('\nmotion delivered: the limiter, and what any limiter could deliver (uniform '
+              'share / oracle cut)\nscenario                limiter     lift <= 5 mm     '
+              '  margin >= safe   same, heavier payload')
+        for scen in args.scenario:
+            name = Path(scen).stem
+            b = bounds(scen, results[name]['on']['motion_delivered'])
+            results[name]['bounds'] = b
+            print_bounds(name, b)
     cost = cycle_cost(args.states)
     print(f'\npredictor cycle on {cost["states"]} moving states of the aggressive run:')
     for name in ('ensemble', 'model alone'):
