@@ -40,6 +40,7 @@
     warning_margin: 0.25
     danger_time: 1.0         # s
     hold_time: 0.5           # s
+    warning_persist: 0.2     # s, a WARNING from the margin alone waits this (dips at stops)
     fail_safe_limit: 0.2
 
 /**/scenario_player:

@@ -52,6 +52,14 @@ def test_aggressive_overturns_and_slow_safe_keeps_both_edges_down() -> None:
     assert r.min_margin > 0.03
 
 
+def test_safe_work_stays_well_above_the_warning_margin_and_returns() -> None:
+    """config/scenarios/safe_work.yaml's claims: on the monitor's machine the margin stays at or
+    above 0.38 (the warning margin is 0.25) and the arm ends within 0.1 rad of its start."""
+    s, r = load_scenario('safe_work'), _run('safe_work')[1]
+    assert r.status == 'ok' and r.min_margin >= 0.38
+    assert abs(r.q[-1, 3] - s.q4) < 0.1 and abs(r.q[-1, 4] - s.q5) < 0.1
+
+
 def test_ground_model_variants_differ_as_documented() -> None:
     """docs/model.md's pick-and-place table: eq. 17 (friction levers at the edge heights) stays
     within 1.5 mrad of the default's pitch and lifts as much; friction at the spring tops

@@ -5,8 +5,11 @@ an hour ahead, stamps 30 s in the past, one stream 1 ms off the others)."""
 
 from __future__ import annotations
 
+from dataclasses import replace
 import math
 
+from hypothesis import given, settings
+from hypothesis import strategies as st
 import numpy as np
 import pytest
 
@@ -290,3 +293,89 @@ def test_command_times_never_go_back(cycle):
     cycle.set_command(0.2, 0.0, int(0.99e9), 1.03)       # stamped before the last one
     times = [c[0] for c in cycle.est.commands.changes]
     assert times == sorted(times) and times[-1] == pytest.approx(1.00)
+
+
+def test_warning_margin_is_the_held_commands_the_stop_warns_by_its_unload():
+    """WARNING's margin criterion reads the hold rollout (the prediction's margin series); a
+    margin dip of the stop rollout alone (in min_margin, no unload) is a CAUTION; an unload of
+    either warns; without a series the worse of both counts."""
+    from tipover_monitor.monitor.codes import CAUTION, WARNING
+    from tipover_monitor.settings.schema import with_values
+
+    cfg = with_values(WarningConfig(), {'warning_persist': 0.0})
+    t = [0.05 * k for k in range(61)]
+    kw = dict(margin_now=0.6, min_margin=0.2, time=t)        # 0.2: the stop rollout's dip
+    held_ok = [0.6] * 61
+    held_low = [0.6 if x < 1.0 else 0.2 for x in t]
+    w = WarningCycle(cfg)
+    r = w.on_prediction(_pred(0.0, load_transfer_margin=held_ok, **kw), 0.0)
+    assert r.level == CAUTION and r.min_margin_hold == pytest.approx(0.6)
+    assert 'command held 0.60' in r.reason
+    r = w.on_prediction(_pred(0.04, load_transfer_margin=held_low, **kw), 0.04)
+    assert r.level == WARNING and r.min_margin_hold == pytest.approx(0.2)
+    w = WarningCycle(cfg)
+    r = w.on_prediction(_pred(0.0, load_transfer_margin=held_ok, time_to_unload=2.5,
+                              unload_edge=1, **kw), 0.0)
+    assert r.level == WARNING                               # the stop unloads an edge
+    w = WarningCycle(cfg)
+    assert w.on_prediction(_pred(0.0, **kw), 0.0).level == WARNING      # no series
+
+
+def test_a_warning_from_a_low_current_margin_alone_waits_warning_persist():
+    """The estimate's current margin dipping for less than warning_persist is a CAUTION; held
+    that long, a WARNING; a margin predicted to fall, an unload, a danger warn at once."""
+    from tipover_monitor.monitor import risk as RK
+    from tipover_monitor.monitor.codes import CAUTION, DANGER, SAFE, WARNING
+
+    cfg = RK.RiskConfig(warning_persist=0.2, hold_time=0.0)
+    low = RK.PredictionSummary(0.2, 0.2, math.nan, False, 0.2)     # low now
+    ok = RK.PredictionSummary(0.6, 0.6, math.nan, False, 0.6)
+    tr = RK.RiskTracker(cfg)
+    levels = [tr.update(s, 0.04 * k) for k, s in enumerate([low, low, low, ok, low, low])]
+    assert levels == [CAUTION, CAUTION, CAUTION, SAFE, CAUTION, CAUTION]   # dips: no WARNING
+    tr = RK.RiskTracker(cfg)
+    levels = [tr.update(low, 0.04 * k) for k in range(8)]
+    assert levels[:5] == [CAUTION] * 5 and levels[5:] == [WARNING] * 3      # 0.2 s held
+    tr = RK.RiskTracker(cfg)                 # a margin predicted to fall does not wait
+    assert tr.update(RK.PredictionSummary(0.5, 0.2, math.nan, False, 0.2), 0.0) == WARNING
+    tr = RK.RiskTracker(cfg)                 # an unload or a danger does not wait
+    assert tr.update(RK.PredictionSummary(0.3, 0.2, 3.0, False), 0.0) == WARNING
+    assert tr.update(RK.PredictionSummary(0.3, 0.0, 0.5, False), 0.04) == DANGER
+    tr = RK.RiskTracker(cfg)                 # a failure restarts the wait
+    tr.update(low, 0.0)
+    tr.fail(RK.STALE, 0.1)
+    assert tr.update(low, 0.2) == CAUTION
+
+
+def test_hold_margin_is_the_series_min_or_the_fallback():
+    from tipover_monitor.monitor.risk import hold_margin
+
+    assert hold_margin([0.5, 0.3, 0.4], 0.1) == pytest.approx(0.3)
+    assert hold_margin([], 0.07) == pytest.approx(0.07)
+    assert hold_margin([math.nan, 0.4], 0.07) == pytest.approx(0.4)
+    assert hold_margin([math.nan], 0.07) == pytest.approx(0.07)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(st.floats(0.0, 1.0), st.floats(0.0, 1.0), st.floats(0.0, 1.0),
+                          st.one_of(st.just(math.nan), st.floats(0.0, 3.0)), st.booleans()),
+                min_size=1, max_size=40),
+       st.floats(0.0, 1.0))
+def test_the_wait_never_hides_a_warning_below_caution_nor_an_unload(rows, persist) -> None:
+    """Whatever the predictions: with a warning_persist, a prediction that is WARNING by its
+    margin alone still reads at least CAUTION, and one with an unload or overturn is at least
+    what it is without the wait."""
+    from tipover_monitor.monitor import risk as RK
+    from tipover_monitor.monitor.codes import CAUTION
+
+    cfg = RK.RiskConfig(warning_persist=persist)
+    waiting, plain = RK.RiskTracker(cfg), RK.RiskTracker(replace(cfg, warning_persist=0.0))
+    for k, (m_now, m_min, m_hold, t_unl, over) in enumerate(rows):
+        s = RK.PredictionSummary(m_now, min(m_min, m_hold), t_unl, over, m_hold)
+        a, b = waiting.update(s, 0.04 * k), plain.update(s, 0.04 * k)
+        raw = RK.raw_level(s, cfg)
+        if raw >= RK.WARNING:
+            assert a >= CAUTION
+        if math.isfinite(t_unl) or over:
+            assert a >= raw
+        assert b >= raw        # without the wait: never below the raw level

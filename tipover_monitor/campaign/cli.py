@@ -24,7 +24,7 @@ def _parser() -> argparse.ArgumentParser:
         'Writes OUT_DIR/summary.json, trials.csv, timelines.npz and report.png. Ctrl-C or '
         'SIGTERM keeps the finished trials and writes a summary marked "partial" (exit 130).')
     p.add_argument('campaign', help='campaign file (config/campaigns/NAME.yaml, or a built-in '
-                   'name: quick, standard, stress)')
+                   'name: quick, standard, stress, safe_work)')
     p.add_argument('-o', '--out', required=True, type=Path, help='output directory')
     p.add_argument('--workers', type=int, default=os.cpu_count() or 1,
                    help='worker processes of a loopback dask LocalCluster (default: the '

@@ -73,7 +73,7 @@ def campaign_section(r: Run) -> list[str]:
     s = r.summary
     sh, fa, lv, tp = s['shares'], s['false_alarms'], s['level_at_lift_off'], s['throughput']
     n_lim = s['trials_with_limiter']
-    slow = s.get('false_alarm_rate_by_scenario', {}).get('slow_safe')
+    by_file = s.get('false_alarm_rate_by_scenario', {})
     part = ' (PARTIAL: interrupted)' if s['partial'] else ''
     rows = [
         ('trials run / planned', f'{s["trials"]} / {s["trials_planned"]}{part}; '
@@ -94,9 +94,10 @@ def campaign_section(r: Run) -> list[str]:
         ('false alarms per hour, no limiter', f'{cell(fa["per_hour"], ".0f")} /h over '
          f'{cell(fa["hours"], ".2f")} h; {cell(fa["per_hour_margin"], ".0f")} /h against the true '
          'margin'),
-        ('... slow_safe', '-' if not slow else f'{cell(slow["per_hour"], ".0f")} /h '
-         f'({slow["false_alarms"]} stretches, {slow["trials"]} trials); '
-         f'{cell(slow["per_hour_margin"], ".0f")} /h against the true margin'),
+        *((f'... {name}', f'{cell(fr["per_hour"], ".0f")} /h ({fr["false_alarms"]} '
+           f'stretches, {fr["trials"]} trials, {cell(fr["hours"], ".2f")} h); '
+           f'{cell(fr["per_hour_margin"], ".0f")} /h against the true margin')
+          for name, fr in sorted(by_file.items())),
         ('estimator state lost (STALE until re-initialized)', _losses_cell(s)),
         ('throughput', f'{cell(tp.get("sim_s_per_wall_s"))} x real time, '
          f'{cell(tp.get("sim_s_per_wall_s_per_core"))} x per core ({tp.get("workers")} '

@@ -3,7 +3,8 @@
 
 Without the limiter the risk level feeds nothing back into the loop, so the levels under other
 thresholds follow from the recorded inputs of the risk tracker (``RunResult.risk_inputs``: per
-output the failure level, or margin now, min margin, time to unload, overturn) replayed
+output the failure level, or margin now, min margin, time to unload, overturn, payload, and
+the hold rollout's min margin) replayed
 through :class:`~tipover_monitor.monitor.risk.RiskTracker` with the changed
 :class:`~tipover_monitor.monitor.risk.RiskConfig`; the default settings reproduce the
 recorded levels exactly (tested). Two sweeps: ``warning_margin`` (WARNING-or-worse: the
@@ -32,12 +33,12 @@ def replay_levels(risk_inputs: np.ndarray, cfg: RiskConfig) -> np.ndarray:
     """The level of every recorded output under ``cfg``."""
     tr = RiskTracker(cfg)
     out = np.empty(len(risk_inputs), dtype=int)
-    for i, (t, lvl, m_now, m_min, t_unl, ovt, _pay) in enumerate(risk_inputs):
+    for i, (t, lvl, m_now, m_min, t_unl, ovt, _pay, m_hold) in enumerate(risk_inputs):
         if int(lvl) in NOT_KNOWN:
             out[i] = tr.fail(int(lvl), float(t))
         else:
             out[i] = tr.update(PredictionSummary(float(m_now), float(m_min), float(t_unl),
-                                                 bool(ovt)), float(t))
+                                                 bool(ovt), float(m_hold)), float(t))
     return out
 
 

@@ -38,7 +38,7 @@ TIMELINE_DT = 0.05      # s, the decimated timeline kept for the report
 class TrialResult:
     trial: Trial
     row: dict[str, Any]          # the per-trial table's row
-    risk_inputs: np.ndarray      # (n, 7) harness RunResult.risk_inputs
+    risk_inputs: np.ndarray      # (n, 8) harness RunResult.risk_inputs
     unloads: np.ndarray          # (m, 2) true unload intervals, s on the run's clock
     timeline: np.ndarray         # (k, 6) t, lift rear/front (m), true margin, applied u
     t_start: float               # s, the profile's start on the run's clock

@@ -171,7 +171,8 @@ class ClosedLoop:
             p = self.warn.last_pred
             risk_in.append((r.stamp, r.level, r.margin_now, r.min_margin_predicted,
                             r.time_to_unload, float(p is not None and p.overturn),
-                            p.payload_estimate if p is not None else math.nan))
+                            p.payload_estimate if p is not None else math.nan,
+                            r.min_margin_hold))
             if self.limiter is not None:
                 self._push(r.stamp + tm.limits_latency, _DELIVER, 'limits', _limits_msg(r))
 
@@ -251,7 +252,7 @@ class ClosedLoop:
             risk_t=rk[:, 0], risk_level=rk[:, 1].astype(int), risk_margin=rk[:, 2],
             limits=np.array([r[3] for r in risk]).reshape(-1, 4),
             no_safe_stop=np.array([r[4] for r in risk], bool),
-            risk_inputs=np.array(risk_in, dtype=float).reshape(-1, 7),
+            risk_inputs=np.array(risk_in, dtype=float).reshape(-1, 8),
             compute_s=np.array(compute), compute_cpu_s=np.array(compute_cpu),
             state_losses=np.array(losses), skid_resets=cycle.est.n_skid_resets,
             wall_s=time.perf_counter() - wall0)

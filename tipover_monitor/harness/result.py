@@ -42,9 +42,10 @@ class RunResult:
     limits: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))  # boom lo/hi, stick
     no_safe_stop: np.ndarray = field(default_factory=lambda: np.zeros(0, bool))
     # per risk output: stamp, level, margin_now, min_margin, time_to_unload, overturn (0/1),
-    # payload estimate (kg) of the prediction it rests on (NaN: none) -- what the risk
-    # tracker read, so the levels can be recomputed under other thresholds
-    risk_inputs: np.ndarray = field(default_factory=lambda: np.zeros((0, 7)))
+    # payload estimate (kg) of the prediction it rests on (NaN: none), the hold rollout's min
+    # margin -- what the risk tracker read, so the levels can be recomputed under other
+    # thresholds
+    risk_inputs: np.ndarray = field(default_factory=lambda: np.zeros((0, 8)))
     compute_s: np.ndarray = field(default_factory=lambda: np.zeros(0))    # per predictor cycle
     compute_cpu_s: np.ndarray = field(default_factory=lambda: np.zeros(0))  # its thread CPU
     # receive times (s) of the samples at which the estimator dropped its state (STALE until

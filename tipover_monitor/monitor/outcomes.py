@@ -116,6 +116,7 @@ class RiskOutcome:
     risk: float = 1.0
     margin_now: float = math.nan
     min_margin_predicted: float = math.nan
+    min_margin_hold: float = math.nan    # the hold rollout's (RiskConfig: WARNING)
     time_to_unload: float = math.nan
     lift_off_predicted: bool = False
     time_to_lift_off: float = math.nan

@@ -69,22 +69,28 @@ class WarningCycle:
             r = RiskOutcome(now, level, fail[1], self.lims.fail_safe(now, fail[1]))
         else:
             assert p is not None
-            s = RK.PredictionSummary(p.margin_now, p.min_margin, p.time_to_unload, p.overturn)
+            hold = RK.hold_margin(p.load_transfer_margin, p.min_margin)
+            s = RK.PredictionSummary(p.margin_now, p.min_margin, p.time_to_unload, p.overturn,
+                                     hold)
+            # the limits relax on the worse of hold and stop, as they always have
+            s_all = RK.PredictionSummary(p.margin_now, p.min_margin, p.time_to_unload,
+                                         p.overturn)
             level = self.risk.update(s, now)
             if p.unload_predicted:
                 reason = (f'{EDGE_NAMES[p.unload_edge]} edge unloads in '
                           f'{p.time_to_unload:.2f} s')
             else:
-                reason = f'min predicted margin {p.min_margin:.2f}'
+                reason = f'min predicted margin {p.min_margin:.2f} (command held {hold:.2f})'
             tgt = LM.target_limits(p.what_ifs)
             if tgt.no_safe_stop:
                 reason += '; no safe stop predicted'
-            relax = self.lims.relaxes_at(RK.raw_level(s, self.cfg.risk))
+            relax = self.lims.relaxes_at(RK.raw_level(s_all, self.cfg.risk))
             lim = (self.lims.update(tgt, now, relax) if fresh
                    else self.lims.current.copy())
             edge = p.unload_edge if p.unload_edge != EDGE_NONE else p.lift_off_edge
             r = RiskOutcome(now, level, reason, lim, risk=RK.risk_score(s, p.horizon),
                             margin_now=p.margin_now, min_margin_predicted=p.min_margin,
+                            min_margin_hold=hold,
                             time_to_unload=p.time_to_unload,
                             lift_off_predicted=p.lift_off_predicted,
                             time_to_lift_off=p.time_to_lift_off, edge=edge,
