@@ -37,7 +37,7 @@ N_STAGES = 5
 
 REPO = Path(__file__).resolve().parents[2]
 SAMPLE_BAGS = ('pick_and_place', 'aggressive', 'low_friction')
-SCENARIOS = ('pick_and_place', 'aggressive', 'work_cycle', 'slow_safe')
+SCENARIOS = ('pick_and_place', 'aggressive', 'work_cycle', 'slow_safe', 'safe_work')
 PLANTS = ('heavy_stick', 'hydraulics_slow', 'low_friction', 'payload_com_offset', 'slope_5deg',
           'soft_springs', 'stiff_springs', 'x0_low', 'x0_high', 'campaign_spread')
 CUT_AT = 6.0   # s: the stream that stops in the degraded cases
