@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 import numpy as np
 import pytest
@@ -18,7 +18,8 @@ from tipover_monitor.model.valve_profile import ValveProfile
 SCEN = Path(__file__).resolve().parent / 'scenarios'
 
 
-@settings(max_examples=40, deadline=None)
+@example([(0.0, 0.0), (1.0, 0.0), (-0.5, 0.0)], 0.5, 2.0)   # a reversal after the cut
+@settings(max_examples=40, deadline=None, derandomize=True)
 @given(st.lists(st.tuples(st.floats(-1, 1), st.floats(-1, 1)), min_size=2, max_size=6),
        st.floats(0.0, 3.0), st.floats(0.1, 20.0))
 def test_the_cut_caps_the_operator_and_never_reverses(vals: list[tuple[float, float]],

@@ -111,17 +111,20 @@ def cut_profile(profile: ValveProfile, t_cut: float, rate: float) -> ValveProfil
     def cap(t: float, k: int) -> float:
         return max(float(u0[k]) - rate * (t - t_cut), 0.0)
 
-    for k in (0, 1):
-        for _ in range(2):       # zero crossings first, then crossings of the cap
-            ts = sorted(pts)
-            for a, b in zip(ts, ts[1:], strict=False):
-                ua, ub = profile.at(a)[k], profile.at(b)[k]
-                if ua * ub < 0.0:
-                    pts.add(a + (b - a) * ua / (ua - ub))
-                elif a >= t_cut:
-                    da, db = abs(ua) - cap(a, k), abs(ub) - cap(b, k)
-                    if da * db < 0.0:
-                        pts.add(a + (b - a) * da / (da - db))
+    for k in (0, 1):             # zero crossings: then |u| is linear between the points
+        ts = sorted(pts)
+        for a, b in zip(ts, ts[1:], strict=False):
+            ua, ub = profile.at(a)[k], profile.at(b)[k]
+            if ua * ub < 0.0:
+                pts.add(a + (b - a) * ua / (ua - ub))
+    for k in (0, 1):             # then where a command crosses its cap
+        ts = sorted(pts)
+        for a, b in zip(ts, ts[1:], strict=False):
+            if a >= t_cut:
+                da = abs(profile.at(a)[k]) - cap(a, k)
+                db = abs(profile.at(b)[k]) - cap(b, k)
+                if da * db < 0.0:
+                    pts.add(a + (b - a) * da / (da - db))
     ts_arr = np.array(sorted(pts))
     u = np.array([profile.at(t) for t in ts_arr])
     for i, t in enumerate(ts_arr):
