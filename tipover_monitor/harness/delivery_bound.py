@@ -29,12 +29,14 @@ the other, or shapes the speed over time) reaches other poses and may deliver mo
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 import math
 
 import numpy as np
 
 from tipover_monitor.model import load_machine
 from tipover_monitor.model.equilibrium import rest_state
+from tipover_monitor.model.machine import Machine
 from tipover_monitor.model.scenario import Scenario, load_scenario
 from tipover_monitor.model.simulate import SimulationResult, simulate
 from tipover_monitor.model.valve_profile import ValveProfile
@@ -74,9 +76,17 @@ class DeliveryBound:
     cut_rate: float             # its braking rate (1/s; NaN: no cut)
 
 
+@lru_cache(maxsize=8)
+def _machine_and_rest(payload: float, friction: str, q4: float, q5: float) -> tuple[Machine,
+                                                                                   np.ndarray]:
+    """The scenario's machine and rest state, built once (the oracle cut runs ~400 times)."""
+    m = load_machine(payload=payload, friction=friction)
+    return m, rest_state(m, q4, q5)
+
+
 def _run(scen: Scenario, profile: ValveProfile, t_end: float) -> SimulationResult:
-    m = load_machine(payload=scen.payload, friction=scen.friction or 'nominal')
-    return simulate(m, rest_state(m, scen.q4, scen.q5), profile, t_end)
+    m, x0 = _machine_and_rest(scen.payload, scen.friction or 'nominal', scen.q4, scen.q5)
+    return simulate(m, x0.copy(), profile, t_end)
 
 
 def max_lift(r: SimulationResult) -> float:

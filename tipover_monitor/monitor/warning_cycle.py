@@ -9,6 +9,7 @@ Call :meth:`WarningCycle.on_prediction` for each prediction received and
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 from tipover_monitor.monitor import limits as LM
@@ -73,8 +74,7 @@ class WarningCycle:
             s = RK.PredictionSummary(p.margin_now, p.min_margin, p.time_to_unload, p.overturn,
                                      hold)
             # the limits relax on the worse of hold and stop, as they always have
-            s_all = RK.PredictionSummary(p.margin_now, p.min_margin, p.time_to_unload,
-                                         p.overturn)
+            s_all = dataclasses.replace(s, min_margin_hold=math.nan)
             level = self.risk.update(s, now)
             if p.unload_predicted:
                 reason = (f'{EDGE_NAMES[p.unload_edge]} edge unloads in '
