@@ -299,17 +299,22 @@ class StateEstimator:
         assert self.x is not None
         cfg = self.cfg
         z = [m.angular_velocity[1], m.linear_acceleration[0], m.linear_acceleration[2]]
-        var = [m.angular_velocity_var or cfg.gyro_noise ** 2,
-               m.linear_acceleration_var or cfg.accel_noise ** 2,
-               m.linear_acceleration_var or cfg.accel_noise ** 2]
+        ground_forces(self.x[0:5], self.x[5:10], self.x[10], self.x[11], self.P, self._fn)
+        f_r, f_f = self._fn[FN_R], self._fn[FN_F]
+        bearing = min(f_r, f_f) > SLOPE_CONTACT * (f_r + f_f)
+        # the sensor's own variance (the message's, else the configured one) plus what the
+        # model misses of each quantity: the filter compares the IMU with the model's prediction,
+        # and along x that holds the skid's acceleration, driven by a friction law the monitor
+        # knows only roughly (EstimatorConfig.accel_model_error_x: with the sensor's variance
+        # alone the skid's errors went into the pitch and slope, margin rms 0.35 on a slope)
+        acc = m.linear_acceleration_var or cfg.accel_noise ** 2
+        var = [(m.angular_velocity_var or cfg.gyro_noise ** 2) + cfg.gyro_model_error ** 2,
+               acc + cfg.accel_model_error_x ** 2, acc + cfg.accel_model_error_z ** 2]
         rows = IMU_ROWS
         if m.orientation is not None and cfg.use_imu_orientation:
             z.append(pitch_of_quaternion(*m.orientation))
             var.append(m.orientation_var or cfg.orientation_noise ** 2)
             rows = IMU_ROWS_PITCH
-        ground_forces(self.x[0:5], self.x[5:10], self.x[10], self.x[11], self.P, self._fn)
-        f_r, f_f = self._fn[FN_R], self._fn[FN_F]
-        bearing = min(f_r, f_f) > SLOPE_CONTACT * (f_r + f_f)
         nis = BO.imu_update(self.x, self.s, self.Pc, self._J, self._qdd, np.array(z), rows,
                             np.array(var), cfg.imu_position[0], cfg.imu_position[1],
                             self._g, cfg.gate_nis,

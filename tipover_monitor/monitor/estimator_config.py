@@ -35,6 +35,23 @@ class EstimatorConfig(Settings):
     accel_noise: float = setting(0.05, unit='m/s^2', lo=1e-5, hi=10.0,
                                  description='Accelerometer noise (std per sample) when the '
                                  'message gives no covariance')
+    accel_model_error_x: float = setting(
+        1.0, unit='m/s^2', lo=0.0, hi=10.0,
+        description='What the model misses of the specific force along the base x axis (std), '
+        'added to the sensor\'s variance: the skid\'s acceleration along the ground, driven by a '
+        'friction law the monitor knows only roughly, lands in this axis with the tilt',
+        source='harness, realistic sensors, margin now against the truth before any lift-off '
+        '(2026-12-17): with the sensor variance alone, rms 0.35 on pick-and-place on a 5 deg '
+        'slope, 0.27 on the aggressive run on random plants; with 1.0 m/s^2 0.03 and 0.05')
+    accel_model_error_z: float = setting(
+        0.2, unit='m/s^2', lo=0.0, hi=10.0,
+        description='The same along the base z axis (heave: springs and damping of a machine '
+        'the monitor knows to +-20-30 %)',
+        source='the same study: 0.05-1.0 differ little; 0.2 best on safe work')
+    gyro_model_error: float = setting(
+        0.0, unit='rad/s', lo=0.0, hi=1.0,
+        description='What the model misses of the pitch rate (std), added to the sensor\'s '
+        'variance')
     orientation_noise: float = setting(0.01, unit='rad', lo=1e-5, hi=1.0,
                                        description='Orientation noise (std) when the message '
                                        'gives no covariance')

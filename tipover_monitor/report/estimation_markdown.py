@@ -115,7 +115,7 @@ def findings(res: dict[str, list[CaseResult]]) -> list[str]:
                'unload on), the base staying within what the model can hold.'))
     sl = _find(res, plant='slope_5deg', monitor=())
     slh = _find(res, plant='slope_5deg', monitor=(('friction', 'high'),))
-    if sl and slh:
+    if sl and slh and sl.errors.fn_rear_rms_kn > 2.0 * slh.errors.fn_rear_rms_kn:
         out.append(
             f'* **Configure the ground.** On the 5 deg slope (the plant on the high friction '
             f'set) the monitor with the nominal friction set estimates the slope and the IMU '
@@ -124,6 +124,20 @@ def findings(res: dict[str, list[CaseResult]]) -> list[str]:
             f'force rms {sl.errors.fn_rear_rms_kn:.1f} kN. Given `friction: high`, as a '
             f'machine on such ground must be configured: {slh.errors.fn_rear_rms_kn:.1f} kN, '
             f'pitch {slh.errors.pitch_rms_mrad:.2f} mrad.')
+    elif sl and slh:
+        out.append(
+            f'* **The accelerometer\'s x axis carries the skid.** On the 5 deg slope (the plant '
+            f'on the high friction set) the monitor\'s model with the nominal friction set '
+            f'cannot stand without sliding (mu_s 0.05 < tan 5 deg); what it predicts along the '
+            f'base x axis is then the skid of its own friction law, not the plant\'s. Fused at '
+            f'the sensor\'s variance alone that error went into the pitch and the slope (rear '
+            f'normal force rms 35.5 kN in this report at ca83635); with the model\'s '
+            f'error of that axis added to the variance (`estimator.accel_model_error_x`, 1 m/s^2) '
+            f'the tilt is split right with either friction set: rear normal force rms '
+            f'{sl.errors.fn_rear_rms_kn:.1f} kN (nominal set), {slh.errors.fn_rear_rms_kn:.1f} kN '
+            f'(`friction: high`), pitch {sl.errors.pitch_rms_mrad:.2f} / '
+            f'{slh.errors.pitch_rms_mrad:.2f} mrad. Configure the ground all the same: the '
+            f'rollouts slide where the machine would not.')
     soft = _find(res, plant='soft_springs', streams=(), cut='')
     soft_n = _find(res, plant='soft_springs', streams=('joints', 'hydraulics'))
     if soft and soft_n:
