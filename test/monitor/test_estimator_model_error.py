@@ -41,18 +41,17 @@ def _margin_error_rms(scenario: str, plant: str, **estimator: float) -> float:
 
 
 @pytest.fixture(scope='module')
-def slope_errors() -> tuple[float, float]:
-    return (_margin_error_rms('pick_and_place', 'slope_5deg'),
-            _margin_error_rms('pick_and_place', 'slope_5deg', accel_model_error_x=0.0))
+def default_error() -> float:
+    return _margin_error_rms('pick_and_place', 'slope_5deg')
 
 
-def test_the_margin_on_a_slope_is_right_with_the_model_error_of_the_x_axis(slope_errors):
-    default, _ = slope_errors
-    print(f'margin now rms error, pick-and-place on 5 deg: {default:.3f}')
-    assert default < 0.08
+def test_the_margin_on_a_slope_is_right_with_the_model_error_of_the_x_axis(default_error):
+    print(f'margin now rms error, pick-and-place on 5 deg: {default_error:.3f}')
+    assert default_error < 0.08
 
 
-def test_without_it_the_skid_goes_into_the_pitch(slope_errors):
-    default, bare = slope_errors
-    print(f'margin now rms error without the x model error: {bare:.3f} (with: {default:.3f})')
-    assert bare > 0.15 > default
+def test_without_it_the_skid_goes_into_the_pitch(default_error):
+    bare = _margin_error_rms('pick_and_place', 'slope_5deg', accel_model_error_x=0.0)
+    print(f'margin now rms error without the x model error: {bare:.3f} '
+          f'(with: {default_error:.3f})')
+    assert bare > 0.15 > default_error

@@ -302,11 +302,8 @@ class StateEstimator:
         ground_forces(self.x[0:5], self.x[5:10], self.x[10], self.x[11], self.P, self._fn)
         f_r, f_f = self._fn[FN_R], self._fn[FN_F]
         bearing = min(f_r, f_f) > SLOPE_CONTACT * (f_r + f_f)
-        # the sensor's own variance (the message's, else the configured one) plus what the
-        # model misses of each quantity: the filter compares the IMU with the model's prediction,
-        # and along x that holds the skid's acceleration, driven by a friction law the monitor
-        # knows only roughly (EstimatorConfig.accel_model_error_x: with the sensor's variance
-        # alone the skid's errors went into the pitch and slope, margin rms 0.35 on a slope)
+        # the sensor's variance (the message's, else the configured one) plus what the model
+        # misses of each quantity (EstimatorConfig.accel_model_error_x: the skid along x)
         acc = m.linear_acceleration_var or cfg.accel_noise ** 2
         var = [(m.angular_velocity_var or cfg.gyro_noise ** 2) + cfg.gyro_model_error ** 2,
                acc + cfg.accel_model_error_x ** 2, acc + cfg.accel_model_error_z ** 2]
