@@ -10,9 +10,11 @@ import math
 import numpy as np
 import pytest
 
+from tipover_monitor.campaign.trial import true_margin
 from tipover_monitor.harness.loop import ClosedLoop, LoopTiming, run_closed_loop
 from tipover_monitor.harness.sources import perfect_samples
 from tipover_monitor.monitor.codes import STALE
+from tipover_monitor.monitor.limit_search import LimitSearchConfig
 
 from .scenario_set import SCENARIOS
 
@@ -40,9 +42,10 @@ def test_the_sample_source_is_replaceable():
 
 def test_operator_abrupt_stop_is_shaped_and_nothing_lifts():
     """Full-speed boom up with 6200 kg released in 50 ms: without the limiter the rear edge
-    lifts ~0.55 s after the release; with it the release is shaped (soft stop), nothing lifts
-    and most of the motion is kept (the boom up itself is capped at half speed for a while: a
-    full-speed one would have no safe stop)."""
+    lifts ~0.55 s after the release; with it nothing lifts and half the motion or more is kept
+    (the boom up itself is capped at half speed: a full-speed one would have no safe stop), and
+    the release is shaped (soft stop) unless the stop from the capped speed keeps the true
+    margin above the safe one. (``test_search`` holds the soft stop from full speed.)"""
     free = run_closed_loop(ABRUPT, limiter=False)
     lim = run_closed_loop(ABRUPT, limiter=True)
     assert free.max_rear_lift > 0.002
@@ -53,7 +56,11 @@ def test_operator_abrupt_stop_is_shaped_and_nothing_lifts():
     # valid and the model held the 3000 kg prior, a lighter machine, and let through more)
     assert lim.motion_delivered() >= 0.5
     shaped = np.abs(lim.u_applied[:, 0]) > np.abs(lim.u_operator[:, 0]) + 1e-6
-    assert shaped.any()                                       # the soft stop acted
+    # shaped until 2026-12-17 (true min margin 0.13); since the estimator holds the arm at rest
+    # by its cylinders (monitor/arm_hold.py) the stop from half speed is judged admissible and
+    # passes as the operator gives it: true min margin 0.09, nothing lifts
+    margin = true_margin(lim.fn_rear, lim.fn_front)
+    assert shaped.any() or margin.min() >= LimitSearchConfig().safe_margin
 
 
 @pytest.mark.slow

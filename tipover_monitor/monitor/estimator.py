@@ -13,16 +13,15 @@ machine has them), odometry where it has RTK, and the valve commands.
   under the commands received since (latency compensation).
 * **Arm.** A constant-acceleration Kalman filter per joint on the measured angles (and rates)
   gives q4, q5, their rates and accelerations at any sample time; a joint held against its end
-  stop is left to the model's stop, which then carries what the pressures push against it.
+  stop is left to the model's stop, and one at rest behind a closed valve or at relief in its
+  stop is held by its cylinder (``monitor/arm_hold.py``: not by the pressures it reads).
 * **Base.** Heave, pitch, skid velocity, the ground slope and the gyro bias come from a Kalman
   filter (``model/base_observer.py``) whose process model is the full model itself (eq. 4 with the
   ground forces of eq. 9-17 and the hydraulics), driven by the measured arm and pressures: the
   base moves as the model says the measured loads move it, and the IMU (rate, specific force,
   orientation) corrects it. Without an IMU the model alone carries the base (DEGRADED).
-  Where the tracker's arm rates replace the model's at each sample, the base rates change so
-  that the base rows of the generalized momentum M qd stay (``write_arm_conserving``): the
-  model's base does not keep the reaction to an arm motion that did not happen (on the seed's
-  low friction that ran a standing machine's modelled skid away to 2 m/s).
+  Where the tracker's arm rates replace the model's, the base rates keep the base rows of the
+  generalized momentum M qd (``kalman.write_arm_conserving``).
 * **Hidden states.** The LuGre bristles follow the estimated slip velocities through the
   model's eq. (13)-(14); the spools follow the commands through the valve lag (or the measured
   spool positions); the pressures are the measured ones, the model's in between.
@@ -46,6 +45,7 @@ from tipover_monitor.model.estimation import PayloadEstimator, joint_torques_fro
 from tipover_monitor.model.ground import FN_F, FN_R, N_GA, ground_forces
 from tipover_monitor.model.machine import Machine
 from tipover_monitor.model.rhs import AUX_G, N_AUX
+from tipover_monitor.monitor import arm_hold as AH
 from tipover_monitor.monitor import plausibility as PL
 from tipover_monitor.monitor.command_history import CommandHistory
 from tipover_monitor.monitor.estimator_config import EstimatorConfig
@@ -110,6 +110,7 @@ class StateEstimator:
         self.n_lost = 0
         self.n_skid_resets = 0
         self.rest = RestWatch()         # re-locks a model left on one edge at rest
+        self.hold = AH.ArmHold()        # joints their cylinders or stops hold at rest
         self.lost = ''                  # why the last state was dropped
         self.last_nis = math.nan
         self._fn = np.empty(N_GA)
@@ -175,7 +176,7 @@ class StateEstimator:
             try:
                 self._advance(s.stamp)
                 self._use(s)
-                self._bound_skid()
+                self._constrain()
                 problem = self._unphysical()
             except (np.linalg.LinAlgError, ValueError, ZeroDivisionError) as exc:
                 problem = f'numerical failure: {exc}'
@@ -187,9 +188,12 @@ class StateEstimator:
             self.n_fused += 1
         return moved
 
-    def _bound_skid(self) -> None:
-        """An unobserved skid rate that ran away, back to rest (``plausibility.bound_skid``)."""
+    def _constrain(self) -> None:
+        """Joints their cylinders hold, held (``arm_hold``); an unobserved skid rate that ran
+        away, back to rest (``plausibility.bound_skid``)."""
         assert self.x is not None
+        self.hold.apply(self.P, self.x, self.js, self.strokes, self.cfg.hold_rate,
+                        self.cfg.hold_stop_zone)
         self.n_skid_resets += PL.bound_skid(self.x, self.s, self.Pc, INITIAL_STD[BO.S_QD1])
 
     def _unphysical(self) -> str | None:
@@ -250,10 +254,8 @@ class StateEstimator:
         self.stamp = t
 
     def _write_arm(self) -> None:
-        """The arm tracker's angles and rates into x within the cylinder strokes, the base's
-        momentum kept (``kalman.write_arm_conserving``); a joint the tracker holds at or
-        beyond a stop is left to the model's stop where the model's joint is in it
-        (``kalman.write_arm``)."""
+        """The arm tracker's angles and rates into x, the base's momentum kept and the stops
+        respected (``kalman.write_arm_conserving``)."""
         assert self.x is not None
         KF.write_arm_conserving(self.js, self.x, self.strokes, self.P)
         BO.read_base(self.x, self.s)
@@ -278,10 +280,9 @@ class StateEstimator:
 
     def _update_payload(self) -> None:
         """One least-squares sample at a pressure sample: the measured joint torques against
-        the model's inverse dynamics at the estimated q, qd and the arm tracker's qdd, with the
-        base taken at rest (its accelerations at the estimated state are the least certain part
-        of it: with the realistic profile they pulled the pick-and-place estimate from 5000 to
-        3900 kg; the base rocks by millimetres, which costs the arm torques little)."""
+        the model's inverse dynamics at the estimated q, qd and the tracker's qdd, the base at
+        rest (its accelerations are the least certain part: with the realistic profile they
+        pulled the pick-and-place estimate from 5000 to 3900 kg)."""
         assert self.x is not None
         dt = self.stamp - self._t_payload if math.isfinite(self._t_payload) else 0.0
         if 0.0 < dt < PAYLOAD_PERIOD:

@@ -52,6 +52,20 @@ class EstimatorConfig(Settings):
         0.0, unit='rad/s', lo=0.0, hi=1.0,
         description='What the model misses of the pitch rate (std), added to the sensor\'s '
         'variance')
+    hold_rate: float = setting(
+        0.02, unit='rad/s', lo=0.0, hi=0.5,
+        description='A joint the arm tracker holds within this rate while its valve is closed '
+        'is held by its cylinder: its loaded chamber takes the pressure that holds it, not the '
+        'measured one (monitor/arm_hold.py); 0 turns this off',
+        source='the rest-relock watch\'s arm rate (monitor/rest_relock.py REST_ARM_RATE); safe '
+        'work 00003 with the limiter (2026-12-17): the boom at rest in its stop')
+    hold_stop_zone: float = setting(
+        0.006, unit='rad', lo=0.0, hi=0.05,
+        description='A joint at rest (hold_rate) tracked within this of an end stop, its '
+        'pressures pushing into the stop, is held there with its valve open too',
+        source='3.5 std of the realistic profile\'s residual angle offset (1.7 mrad, '
+        'config/sensors/realistic.yaml); safe work 00003: the boom at relief in its stop, '
+        'tracked 2.2 mrad short of the model\'s')
     orientation_noise: float = setting(0.01, unit='rad', lo=1e-5, hi=1.0,
                                        description='Orientation noise (std) when the message '
                                        'gives no covariance')
