@@ -138,6 +138,20 @@ def findings(res: dict[str, list[CaseResult]]) -> list[str]:
             f'(`friction: high`), pitch {sl.errors.pitch_rms_mrad:.2f} / '
             f'{slh.errors.pitch_rms_mrad:.2f} mrad. Configure the ground all the same: the '
             f'rollouts slide where the machine would not.')
+    sw = _find(res, scenario='safe_work', profile='realistic', plant='nominal', streams=(),
+               cut='')
+    if sw:
+        out.append(
+            f'* **A joint at rest is held by its cylinder, not by what its chambers read.** Safe '
+            f'work drives the boom into its upper stop and stands still between its moves; '
+            f'behind a closed valve, or at relief in a stop, the chamber pressures are not the '
+            f'arm\'s load (the stop or the seal friction carries the rest), and fed to the '
+            f'model they accelerated its arm where the machine stood still, its base taking the '
+            f'reaction. The estimator holds such a joint (`monitor/arm_hold.py`: the pressure '
+            f'that holds it under the model\'s gravity, or the model\'s stop deflected to carry '
+            f'the excess); here: rear normal force rms {sw.errors.fn_rear_rms_kn:.1f} kN, pitch '
+            f'{sw.errors.pitch_rms_mrad:.2f} mrad over the cycle (no edge unloads), realistic '
+            f'sensors.')
     soft = _find(res, plant='soft_springs', streams=(), cut='')
     soft_n = _find(res, plant='soft_springs', streams=('joints', 'hydraulics'))
     if soft and soft_n:
