@@ -207,6 +207,9 @@ class PredictorNode(Node):
             'imu_outliers': est.n_outliers, 'states_lost': est.n_lost,
             'skid_resets': est.n_skid_resets,
             'rest_relocks': est.rest.n_relocks,
+            'arm_held_samples': est.hold.n_samples,
+            'arm_held': ','.join(n for n, h in zip(('boom', 'stick'), est.hold.held,
+                                                   strict=True) if h) or 'none',
             'rejected_commands': self.n_cmd_rejected,
             **{f'accepted/{k}': v for k, v in sorted(self.cycle.gate.accepted.items())},
             **{f'rejected/{k}': v for k, v in self.cycle.gate.counts().items()}}))
