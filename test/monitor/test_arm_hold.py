@@ -55,25 +55,30 @@ def _js(q4, q5, qd4=0.0, qd5=0.0):
 
 @settings(max_examples=60, deadline=None)
 @given(f4=st.floats(0.02, 0.98), f5=st.floats(0.02, 0.98),
-       p=st.lists(st.floats(0.0, 3.5e7), min_size=4, max_size=4))
-def test_a_locked_joint_holds_its_gravity_torque(machine, strokes, f4, f5, p):
-    """LOCK: the pressures written balance G (eq. 7) at the pose, by the model's own
-    pressure-to-torque map; the unloaded chamber keeps its value; nothing negative."""
+       p=st.lists(st.floats(0.0, 3.5e7), min_size=4, max_size=4),
+       lock=st.sampled_from([(0,), (1,), (0, 1)]))
+def test_a_locked_joint_holds_its_gravity_torque(machine, strokes, f4, f5, p, lock):
+    """LOCK: whatever the chambers read, the pressures written balance G (eq. 7) at the pose,
+    by the model's own pressure-to-torque map (where the loaded chamber alone would go below
+    zero the other takes the rest); nothing negative; a joint not locked keeps what was
+    read; the angles, inside the strokes, are not moved."""
     q4 = strokes[0, 0] + f4 * (strokes[0, 1] - strokes[0, 0])
     q5 = strokes[1, 0] + f5 * (strokes[1, 1] - strokes[1, 0])
-    x = _state(machine, q4, q5, p)
+    x = np.zeros(18)
+    x[3], x[4] = q4, q5
+    x[14:18] = p
     before = x.copy()
-    AH.hold(machine.P, x, [(0, AH.LOCK), (1, AH.LOCK)], strokes)
+    AH.hold(machine.P, x, [(j, AH.LOCK) for j in lock], strokes)
     tau = joint_torques_from_pressures(machine, x[0:5], np.zeros(5), x[14:18])
     grav = machine.gravity(x[0:5])[3:5]
     assert np.all(x[14:18] >= 0.0)
     for j in range(2):
-        kept = [14 + 2 * j, 15 + 2 * j]
-        changed = [i for i in kept if x[i] != before[i]]
-        assert len(changed) <= 1                       # one chamber carries the load
-        if all(x[i] > 0.0 for i in kept):
+        chambers = [14 + 2 * j, 15 + 2 * j]
+        if j in lock:
             assert tau[j] == pytest.approx(grav[j], rel=1e-9, abs=1e-3)
-    assert x[3] == q4 and x[4] == q5                  # inside the strokes: not moved
+        else:
+            assert all(x[i] == before[i] for i in chambers)
+    assert x[3] == q4 and x[4] == q5
 
 
 def test_a_joint_held_in_its_stop_is_deflected_to_carry_the_excess(machine, strokes):

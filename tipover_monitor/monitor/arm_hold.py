@@ -34,6 +34,8 @@ this (``estimator._update_payload``); at the stops it excludes them itself
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from tipover_monitor.model import packing as K
@@ -72,6 +74,10 @@ RELEASE = 2.5   # a held joint is released beyond RELEASE * hold_rate: the track
 
 BEARING = 0.05  # each edge's share of the normal load for a hold: a base on one edge turns,
                 # and what holds the arm to a turning base is not its static torque
+SETTLED = 0.5   # s both edges must have borne before a hold starts: through a landing the
+                # arm swings on its oil columns, and a hold switched on and off by the bounce
+                # kept the pick-and-place estimate on its front edge for 3 s after it (the
+                # estimation report, commands 70 ms late)
 
 
 class ArmHold:
@@ -81,15 +87,23 @@ class ArmHold:
         self.held = [False, False]
         self.n_samples = 0          # samples with a joint held
         self._fn = np.empty(N_GA)
+        self._bearing_since = -math.inf   # bearing since the start: no wait then
 
-    def apply(self, P: np.ndarray, x: np.ndarray, js: np.ndarray, strokes: np.ndarray,
-              hold_rate: float, stop_zone: float) -> None:
-        """``held_joints`` then ``hold`` on x, in place, while both edges of the modelled
-        base bear at least ``BEARING`` of the load (the machine on its wheels)."""
+    def apply(self, t: float, P: np.ndarray, x: np.ndarray, js: np.ndarray,
+              strokes: np.ndarray, hold_rate: float, stop_zone: float) -> None:
+        """``held_joints`` then ``hold`` on x at ``t`` (s), in place, while both edges of the
+        modelled base bear at least ``BEARING`` of the load (the machine on its wheels), after
+        an edge was off the ground once they have for ``SETTLED`` s."""
         ground_forces(x[0:5], x[5:10], x[10], x[11], P, self._fn)
         f_r, f_f = self._fn[FN_R], self._fn[FN_F]
+        if not min(f_r, f_f) > BEARING * (f_r + f_f):
+            self._bearing_since = math.inf
+        elif not self._bearing_since <= t:
+            self._bearing_since = t
+        settled = t - self._bearing_since >= SETTLED or (any(self.held) and
+                                                          math.isfinite(self._bearing_since))
         joints = (held_joints(P, x, js, strokes, hold_rate, stop_zone, self.held)
-                  if min(f_r, f_f) > BEARING * (f_r + f_f) else [])
+                  if settled else [])
         self.held = [any(j == k for j, _ in joints) for k in range(2)]
         self.n_samples += bool(joints)
         hold(P, x, joints, strokes)
@@ -143,11 +157,14 @@ def hold(P: np.ndarray, x: np.ndarray, joints: list[tuple[int, int]],
     """Hold each of ``joints`` (``held_joints``) in place, at rest.
 
     ``LOCK``: the angle within its stroke (a model joint in its stop is put at the stop's
-    edge, the stop spring relaxed) and the loaded chamber at the pressure that balances the
-    gravity torque there (``tau = F dL/dtheta = G``); the other chamber keeps its (measured)
-    value; never below zero. ``STOP_LO`` / ``STOP_HI``: the valve is open and its flow keeps
-    the measured pressures, so the joint is put into the model's stop, deflected as far as its
-    spring (``KSTOP``) must be to carry what the pressures push beyond the gravity torque."""
+    edge, the stop spring relaxed) and the chamber pressures changed so that the cylinder's
+    force balances the gravity torque there (``tau = F dL/dtheta = G``, eq. 7), on the loaded
+    chamber (never below zero: the rest on the other). The static torque, not the one that
+    zeroes the joint's acceleration in eq. 4 at x: tried, that lock followed the modelled
+    base's own drift and held it 3 mrad from its rest (the margin 0.93 for a true 0.59).
+    ``STOP_LO`` / ``STOP_HI``: the valve is open and its flow keeps the measured
+    pressures, so the joint is put into the model's stop, deflected as far as its spring
+    (``KSTOP``) must be to carry what the pressures push beyond the gravity torque."""
     if not joints:
         return
     for j, _ in joints:
@@ -162,12 +179,16 @@ def hold(P: np.ndarray, x: np.ndarray, joints: list[tuple[int, int]],
         f, dl = _pressure_force(P, x, j)
         if how != LOCK or dl == 0.0 or not np.isfinite(dl):
             continue
-        f_hold = float(G[joint]) / dl
         a_h, a_r = P[off + K.AH], P[off + K.AR]
-        if f_hold >= 0.0:
-            x[i_h] = max((f_hold + x[i_r] * a_r) / a_h, 0.0)
+        df = float(G[joint]) / dl - f          # the cylinder force to add, N
+        if x[i_h] * a_h >= x[i_r] * a_r:       # the head carries the load
+            p_h = x[i_h] + df / a_h
+            x[i_h] = max(p_h, 0.0)
+            x[i_r] = max(x[i_r] - min(p_h, 0.0) * a_h / a_r, 0.0)
         else:
-            x[i_r] = max((x[i_h] * a_h - f_hold) / a_r, 0.0)
+            p_r = x[i_r] - df / a_r
+            x[i_r] = max(p_r, 0.0)
+            x[i_h] = max(x[i_h] - min(p_r, 0.0) * a_r / a_h, 0.0)
 
 
 def _into_stop(P: np.ndarray, x: np.ndarray, j: int, how: int) -> None:

@@ -192,7 +192,7 @@ class StateEstimator:
         """Joints their cylinders hold, held (``arm_hold``); an unobserved skid rate that ran
         away, back to rest (``plausibility.bound_skid``)."""
         assert self.x is not None
-        self.hold.apply(self.P, self.x, self.js, self.strokes, self.cfg.hold_rate,
+        self.hold.apply(self.stamp, self.P, self.x, self.js, self.strokes, self.cfg.hold_rate,
                         self.cfg.hold_stop_zone)
         self.n_skid_resets += PL.bound_skid(self.x, self.s, self.Pc, INITIAL_STD[BO.S_QD1])
 
