@@ -100,10 +100,8 @@ class ArmHold:
             self._bearing_since = math.inf
         elif not self._bearing_since <= t:
             self._bearing_since = t
-        settled = t - self._bearing_since >= SETTLED or (any(self.held) and
-                                                          math.isfinite(self._bearing_since))
         joints = (held_joints(P, x, js, strokes, hold_rate, stop_zone, self.held)
-                  if settled else [])
+                  if t - self._bearing_since >= SETTLED else [])
         self.held = [any(j == k for j, _ in joints) for k in range(2)]
         self.n_samples += bool(joints)
         hold(P, x, joints, strokes)
@@ -147,9 +145,17 @@ def held_joints(P: np.ndarray, x: np.ndarray, js: np.ndarray, strokes: np.ndarra
 def _pressure_force(P: np.ndarray, x: np.ndarray, j: int) -> tuple[float, float]:
     """(F, dL/dtheta): the chamber pressures' force (N, along the stroke) on the cylinder of
     joint ``j`` at rest, and the stroke's rate per joint angle (m/rad) at x's pose."""
+    f, _, dl = _cylinder(P, x, j)
+    return f, dl
+
+
+def _cylinder(P: np.ndarray, x: np.ndarray, j: int) -> tuple[float, float, float]:
+    """(F, y, dL/dtheta) of joint ``j``'s cylinder at x: the pressures' force (N), the piston
+    position y = L - closed length (m) and the stroke's rate per joint angle (m/rad)."""
     joint, off, _, i_h, i_r = JOINTS[j]
-    _, dl = cylinder_length(float(x[joint]), P, off)
-    return float(x[i_h] * P[off + K.AH] - x[i_r] * P[off + K.AR]), float(dl)
+    length, dl = cylinder_length(float(x[joint]), P, off)
+    return (float(x[i_h] * P[off + K.AH] - x[i_r] * P[off + K.AR]),
+            float(length - P[off + K.LCLOSED]), float(dl))
 
 
 def hold(P: np.ndarray, x: np.ndarray, joints: list[tuple[int, int]],
@@ -175,9 +181,11 @@ def hold(P: np.ndarray, x: np.ndarray, joints: list[tuple[int, int]],
             _into_stop(P, x, j, how)
     G = _gravity(P, x)
     for j, how in joints:
+        if how != LOCK:
+            continue
         joint, off, _, i_h, i_r = JOINTS[j]
         f, dl = _pressure_force(P, x, j)
-        if how != LOCK or dl == 0.0 or not np.isfinite(dl):
+        if dl == 0.0 or not np.isfinite(dl):
             continue
         a_h, a_r = P[off + K.AH], P[off + K.AR]
         df = float(G[joint]) / dl - f          # the cylinder force to add, N
@@ -195,20 +203,16 @@ def _into_stop(P: np.ndarray, x: np.ndarray, j: int, how: int) -> None:
     """Joint ``j`` into its ``how`` stop by the piston travel y beyond the stroke's end at
     which the stop spring and the pressures balance the gravity torque (``hydraulics``: the
     stop force -KSTOP (y - end)); a few Newton steps on the angle, G and dL/dtheta taken anew
-    at each (the deflection is millimetres; one step leaves ~0.5 % of the torque)."""
+    at each (the deflection is millimetres; one step leaves ~0.5 % of the torque). The
+    angle's upper stop is the stroke's outer end (y = stroke) where the stroke grows with the
+    angle."""
     joint, off = JOINTS[j][0], JOINTS[j][1]
-    end = P[off + K.STROKE] if _stroke_end_is_hi(P, x, j, how) else 0.0
+    end: float | None = None
     for _ in range(4):
-        f, dl = _pressure_force(P, x, j)
+        f, y, dl = _cylinder(P, x, j)
         if dl == 0.0 or not np.isfinite(dl):
             return
-        y = cylinder_length(float(x[joint]), P, off)[0] - P[off + K.LCLOSED]
+        if end is None:
+            end = float(P[off + K.STROKE]) if (how == STOP_HI) == (dl > 0.0) else 0.0
         target = end + (f - float(_gravity(P, x)[joint]) / dl) / P[off + K.KSTOP]
         x[joint] += (target - y) / dl
-
-
-def _stroke_end_is_hi(P: np.ndarray, x: np.ndarray, j: int, how: int) -> bool:
-    """Whether the angle's ``how`` stop is the piston's outer end (y = stroke): the angle's
-    upper stop is the stroke's upper end where the stroke grows with the angle."""
-    dl = _pressure_force(P, x, j)[1]
-    return (how == STOP_HI) == (dl > 0.0)
