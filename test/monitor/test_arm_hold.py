@@ -132,10 +132,21 @@ def _margin(est):
     return load_margin(fn[FN_R], fn[FN_F])
 
 
+def _known_payload(est, mass):
+    """The estimate valid at ``mass`` (the machine worked before it came to rest: at this
+    pose, with the boom's cylinder in its stop, only the stick's torque informs the payload,
+    and with the 3 s forgetting its sums settle at a sixth of what outweighs the prior)."""
+    w = 11.0 * est.payload.prior_weight
+    est.payload.sxx, est.payload.sxy = w, w * mass
+    assert est.payload.valid and est.payload.estimate == pytest.approx(mass)
+    est.payload.known = True
+
+
 def _run(machine, strokes, cfg, seconds=3.0):
     """Samples of a still machine, its boom 1 mrad into the model's stop, read 3 mrad short
     of the stop's edge (a residual offset of the angle sensor), its head chamber at 24 MPa
-    (the stop carries what gravity does not), valves closed; the IMU reads gravity."""
+    (the stop carries what gravity does not), valves closed; the IMU reads gravity; the
+    payload estimate valid."""
     hi = strokes[0, 1]
     truth = rest_state(machine, hi - 0.0005, -2.2)
     fn = np.empty(N_GA)
@@ -144,6 +155,7 @@ def _run(machine, strokes, cfg, seconds=3.0):
     tilt = float(truth[2])
     p = [2.4e7, float(truth[15]), float(truth[16]), float(truth[17])]
     est = StateEstimator(machine, 3000.0, cfg)
+    _known_payload(est, 3000.0)
     margins = []
     for k in range(int(seconds * 100)):
         t = k * 0.01
@@ -170,3 +182,30 @@ def test_a_boom_at_relief_in_its_stop_keeps_the_margin(machine, strokes):
     assert err < 0.02 and est.n_skid_resets == 0 and est.n_lost == 0
     assert est.hold.n_samples > 0 and est0.hold.n_samples == 0
     assert err0 > 0.05                                  # the defect it fixes
+
+
+def test_the_hold_waits_for_the_payload_estimate():
+    """At the start the model carries the prior's payload (3000 kg for a true 5000 here): a
+    lock balancing that model's gravity put up to 12 kN on the wrong edge in the estimation
+    report. The hold starts once the estimate is valid, not before."""
+    from tipover_monitor.model import load_machine
+
+    truth_m, model = load_machine(payload=5000.0), load_machine(payload=3000.0)
+    truth = rest_state(truth_m, 0.9, -2.4)
+    tilt = float(truth[2])
+    est = StateEstimator(model, 3000.0, CFG)
+    first_valid = first_held = math.inf
+    for k in range(200):
+        t = k * 0.01
+        est.add(JointSample(t, (float(truth[3]), float(truth[4])), None), t + 0.001)
+        est.add(ImuSample(t, (0.0, 0.0, 0.0), (G * math.sin(tilt), 0.0, G * math.cos(tilt)),
+                          (0.0, math.sin(-tilt / 2), 0.0, math.cos(-tilt / 2))), t + 0.001)
+        est.add(HydraulicSample(t, tuple(float(v) for v in truth[14:18])), t + 0.001)
+        if est.payload.valid and first_valid == math.inf:
+            first_valid = t
+        if est.hold.n_samples and first_held == math.inf:
+            first_held = t
+    print(f'payload valid at {first_valid:.2f} s ({est.payload.estimate:.0f} kg), first held '
+          f'sample at {first_held:.2f} s')
+    assert 0.1 < first_valid < 1.5 and first_valid <= first_held < first_valid + 0.1
+    assert est.payload.estimate == pytest.approx(5000.0, rel=0.05)

@@ -122,6 +122,8 @@ class PayloadEstimator:
         self.srr = 0.0            # weighted squared residuals (N m)^2 s
         self.sw = 0.0             # their weight (s)
         self.n_rejected = 0
+        self.known = False        # valid once: the forgetting at a pose that says little of
+        # the payload (a cylinder in its stop) may take ``valid`` back; the estimate stands
         self.ftc = filter_time_constant
         self._phi_f = np.zeros(2)
         self._res_f = np.zeros(2)
@@ -176,6 +178,7 @@ class PayloadEstimator:
         self.srr = lam * self.srr + float(r @ r) * dt
         self.sw = lam * self.sw + float(np.count_nonzero(phi)) * dt
         self.info = self.sxx
+        self.known = self.known or self.valid
         return self.estimate
 
     @property

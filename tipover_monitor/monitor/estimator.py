@@ -103,12 +103,8 @@ class StateEstimator:
         self.q_diag = np.zeros(BO.N_S)
         self.apply(cfg)
         self._t_payload = math.nan
-        self.n_fused = 0
-        self.n_imu = 0
-        self.n_outliers = 0
-        self.n_diverged = 0
-        self.n_lost = 0
-        self.n_skid_resets = 0
+        self.n_fused = self.n_imu = self.n_outliers = self.n_diverged = 0
+        self.n_lost = self.n_skid_resets = 0
         self.rest = RestWatch()         # re-locks a model left on one edge at rest
         self.hold = AH.ArmHold()        # joints their cylinders or stops hold at rest
         self.lost = ''                  # why the last state was dropped
@@ -189,11 +185,13 @@ class StateEstimator:
         return moved
 
     def _constrain(self) -> None:
-        """Joints their cylinders hold, held (``arm_hold``); an unobserved skid rate that ran
-        away, back to rest (``plausibility.bound_skid``)."""
+        """Joints their cylinders hold, held (``arm_hold``), once the payload estimate was valid:
+        the hold balances the model's gravity, and the prior's (3000 kg for 5000) put up to
+        12 kN on the wrong edge; a runaway skid rate back to rest (``plausibility``)."""
         assert self.x is not None
-        self.hold.apply(self.stamp, self.P, self.x, self.js, self.strokes, self.cfg.hold_rate,
-                        self.cfg.hold_stop_zone)
+        if self.payload.known:
+            self.hold.apply(self.stamp, self.P, self.x, self.js, self.strokes,
+                            self.cfg.hold_rate, self.cfg.hold_stop_zone)
         self.n_skid_resets += PL.bound_skid(self.x, self.s, self.Pc, INITIAL_STD[BO.S_QD1])
 
     def _unphysical(self) -> str | None:

@@ -149,9 +149,11 @@ def findings(res: dict[str, list[CaseResult]]) -> list[str]:
             f'model they accelerated its arm where the machine stood still, its base taking the '
             f'reaction. The estimator holds such a joint (`monitor/arm_hold.py`: the pressure '
             f'that holds it under the model\'s gravity, or the model\'s stop deflected to carry '
-            f'the excess); here: rear normal force rms {sw.errors.fn_rear_rms_kn:.1f} kN, pitch '
-            f'{sw.errors.pitch_rms_mrad:.2f} mrad over the cycle (no edge unloads), realistic '
-            f'sensors.')
+            f'the excess), once the payload estimate has been valid: balanced on the model of '
+            f'the 3000 kg prior, the hold put up to 12 kN of rear force on the wrong edge in '
+            f'the first second, before any motion. Here: rear normal force rms '
+            f'{sw.errors.fn_rear_rms_kn:.1f} kN, pitch {sw.errors.pitch_rms_mrad:.2f} mrad over '
+            f'the cycle (no edge unloads), realistic sensors.')
     soft = _find(res, plant='soft_springs', streams=(), cut='')
     soft_n = _find(res, plant='soft_springs', streams=('joints', 'hydraulics'))
     if soft and soft_n:
