@@ -209,3 +209,26 @@ def test_the_hold_waits_for_the_payload_estimate():
           f'sample at {first_held:.2f} s')
     assert 0.1 < first_valid < 1.5 and first_valid <= first_held < first_valid + 0.1
     assert est.payload.estimate == pytest.approx(5000.0, rel=0.05)
+
+
+def test_a_valid_payload_estimate_stays_known_where_the_data_say_little(machine, strokes):
+    """``PayloadEstimator.known`` latches: valid at the seed's start pose within a second, then
+    10 s at a pose whose boom cylinder sits in its stop (only the stick's torque informs the
+    payload): the forgetting takes ``valid`` back, ``known`` and the estimate stand."""
+    from tipover_monitor.model.estimation import PayloadEstimator
+
+    est = PayloadEstimator(machine, prior=3000.0)
+
+    def feed(x, seconds):
+        tau = joint_torques_from_pressures(machine, x[0:5], x[5:10], x[14:18])
+        for _ in range(int(seconds * 50)):
+            est.update(x[0:5], x[5:10], np.zeros(5), tau, 0.02)
+
+    feed(rest_state(machine, 0.9, -2.4), 1.0)
+    assert est.valid and est.known
+    first = est.estimate
+    feed(rest_state(machine, strokes[0, 1] - 0.0005, -2.2), 10.0)
+    print(f'estimate {first:.0f} -> {est.estimate:.0f} kg, info {est.sxx:.0f} '
+          f'(valid above {10 * est.prior_weight:.0f})')
+    assert not est.valid and est.known
+    assert est.estimate == pytest.approx(3000.0, rel=0.03)
