@@ -232,3 +232,31 @@ def test_a_valid_payload_estimate_stays_known_where_the_data_say_little(machine,
           f'(valid above {10 * est.prior_weight:.0f})')
     assert not est.valid and est.known
     assert est.estimate == pytest.approx(3000.0, rel=0.03)
+
+
+def test_a_new_state_is_held_without_the_landing_wait(machine, strokes):
+    """A state lost while the model was off an edge, then initialized anew (statically on its
+    springs): the hold starts at once, not after ``SETTLED`` (the wait for a landing's bounce:
+    after a loss it had let the relief pressures of an arm resting in its stops throw each new
+    state off its edges within 0.5 s, 8 losses in a row in standard 00592)."""
+    hi = strokes[0, 1]
+    truth = rest_state(machine, hi - 0.0005, -2.2)
+    tilt = float(truth[2])
+    p = (2.4e7, float(truth[15]), float(truth[16]), float(truth[17]))
+    est = StateEstimator(machine, 3000.0, CFG)
+    _known_payload(est, 3000.0)
+    held_at, n0 = [], 0
+    for k in range(200):
+        t = k * 0.01
+        if k == 100:                  # the model was on an edge when the state was lost
+            est.hold._bearing_since = math.inf
+            est._lose('test')
+            n0 = est.hold.n_samples
+        est.add(JointSample(t, (hi - 0.003, float(truth[4])), None), t + 0.001)
+        est.add(ImuSample(t, (0.0, 0.0, 0.0), (G * math.sin(tilt), 0.0, G * math.cos(tilt)),
+                          (0.0, math.sin(-tilt / 2), 0.0, math.cos(-tilt / 2))), t + 0.001)
+        est.add(HydraulicSample(t, p), t + 0.001)
+        if k >= 100 and est.hold.n_samples > n0:
+            held_at.append(t)
+    print(f'state lost at 1.00 s; held again from {held_at[0] if held_at else math.nan:.2f} s')
+    assert est.n_lost == 1 and held_at and held_at[0] < 1.0 + AH.SETTLED / 2

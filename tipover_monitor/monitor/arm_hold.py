@@ -89,6 +89,14 @@ class ArmHold:
         self._fn = np.empty(N_GA)
         self._bearing_since = -math.inf   # bearing since the start: no wait then
 
+    def restart(self) -> None:
+        """A new state (``estimator_init``: settled statically on its springs, as at the start):
+        no landing to wait out. After a state loss the wait had let the read relief pressures
+        of an arm resting in its stops throw each new state off its edges within 0.5 s (8
+        losses in a row, standard 00592)."""
+        self.held = [False, False]
+        self._bearing_since = -math.inf
+
     def apply(self, t: float, P: np.ndarray, x: np.ndarray, js: np.ndarray,
               strokes: np.ndarray, hold_rate: float, stop_zone: float) -> None:
         """``held_joints`` then ``hold`` on x at ``t`` (s), in place, while both edges of the

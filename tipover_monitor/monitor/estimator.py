@@ -222,6 +222,7 @@ class StateEstimator:
             return                          # the pose cannot stand statically: wait
         x, slope = got
         self.s[:] = 0.0
+        self.hold.restart()
         self._set_base(x, slope)
         for j in range(2):
             self.js[j] = (x[3 + j], x[8 + j], 0.0)
