@@ -171,7 +171,9 @@ def test_the_results_page_is_written_from_the_run_directories(quick, tmp_path, c
 
     spec = load_campaign('quick')
     local, info0 = quick
-    s = write_outputs(tmp_path / 'q', spec, local, info0, planned=len(local), report=False)
+    s = write_outputs(tmp_path / 'q', spec, local, info0, planned=len(local), report=False,
+                      code='abc1234')
+    assert json.loads((tmp_path / 'q' / 'summary.json').read_text())['code'] == 'abc1234'
     page = tmp_path / 'results.md'
     assert results_main(['-o', str(page), '--campaign', f'quick={tmp_path / "q"}',
                          '--model-form', f'a={tmp_path / "q"}',
@@ -181,6 +183,7 @@ def test_the_results_page_is_written_from_the_run_directories(quick, tmp_path, c
     assert f'{s["lead_time_s"]["p50"]:.2f}' in text
     assert '| `warning_margin` |' in text
     assert '### quick: `quick` (config/campaigns/quick.yaml)' in text    # not /home/...
+    assert 'the code of commit abc1234' in text          # what the trials ran, per campaign
     b = next(ln for ln in text.splitlines() if ln.startswith('| b |'))
     assert '+0.000 / 0.000' in b and '+0.0 / 0.0' in b and b.endswith('| none |')
     assert results_main(['-o', str(page), '--campaign', f'x={tmp_path / "nothing"}']) == 2

@@ -103,7 +103,7 @@ def _summarize_only(args: argparse.Namespace, spec: Any, planned: int) -> int:
     info.errors = list(before.get('errors', []))
     info.interrupted = len(results) + len(info.errors) < planned
     summary = write_outputs(args.out, spec, results, info, planned=planned,
-                            report=not args.no_report)
+                            report=not args.no_report, code=str(before.get('code', '')))
     summary['throughput'] = tp    # of the run that made the trials, not of this one
     old.write_text(json.dumps(summary, indent=2, allow_nan=False) + '\n', encoding='utf-8')
     _print_summary(summary)
@@ -144,6 +144,9 @@ def main(argv: list[str] | None = None) -> int:
                                f'{workers} local worker process(es) on 127.0.0.1')
     print(f'campaign {spec.name} ({spec.source}): {len(trials)} of {spec.n_trials} trials, '
           f'{where}', flush=True)
+    from tipover_monitor.revision import git_rev
+
+    code = git_rev(('tipover_monitor', 'config'))   # what the trials run, as they start
     bar = ProgressBar(len(trials), 'trials ')
     counts = {'lift': 0, 'missed': 0}
 
@@ -158,7 +161,7 @@ def main(argv: list[str] | None = None) -> int:
     if info.interrupted:
         print(f'\ninterrupted: keeping the {len(results)} finished trials', flush=True)
     summary = write_outputs(args.out, spec, results, info, planned=len(trials),
-                            report=not args.no_report)
+                            report=not args.no_report, code=code)
     if args.trial and results:
         print(results[0].row)
     _print_summary(summary)

@@ -30,12 +30,14 @@ TIMING_COLUMNS = ('wall_s', 'compute_mean_ms', 'compute_p99_ms')
 
 
 def write_outputs(out: Path, spec: CampaignSpec, results: list[TrialResult], info: RunInfo, *,
-                  planned: int, report: bool = True) -> dict[str, Any]:
+                  planned: int, report: bool = True, code: str = '') -> dict[str, Any]:
+    """``code``: the commit the trials ran from (``revision.git_rev`` of the package and
+    its config when the run started; '' if not known), recorded in summary.json."""
     out.mkdir(parents=True, exist_ok=True)
     rows = [r.row for r in results]
     summary = {'campaign': spec.name, 'campaign_file': spec.source, 'seed': spec.seed,
                'sensor_profile': spec.sensor_profile, 'plants': list(spec.plants),
-               'trials_in_campaign': spec.n_trials,
+               'trials_in_campaign': spec.n_trials, 'code': code,
                **summarize(rows, planned=planned, partial=info.interrupted,
                            throughput=info.throughput(results)),
                'trials_failed': len(info.errors), 'errors': info.errors}

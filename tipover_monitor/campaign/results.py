@@ -188,7 +188,8 @@ def write_page(path: Path, campaigns: list[Run], model_form: list[Run], rev: str
              'from the output directories named below; `docs/campaigns.md` says what each '
              'figure means and what the numbers show.', '']
     for r in campaigns:
-        lines += campaign_section(r) + [f'(from `{r.path}`)', '']
+        code = r.summary.get('code') or 'not recorded'
+        lines += campaign_section(r) + [f'(from `{r.path}`; the code of commit {code})', '']
     if model_form:
         lines += ['### Model-form study: the same scenarios and sensor seeds on other plants '
                   '(no limiter)', '',
@@ -223,7 +224,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument('--model-form', action='append', default=[], metavar='LABEL=DIR',
                     help='the first is the reference')
     args = ap.parse_args(argv)
-    from tipover_monitor.report.validation import git_rev
+    from tipover_monitor.revision import git_rev
 
     try:
         camps = [load_run(a, b) for a, b in _pairs(args.campaign, '--campaign')]

@@ -117,7 +117,7 @@ def main(argv: list[str] | None = None) -> int:
     from tipover_monitor.report.estimation_markdown import write_markdown
     from tipover_monitor.report.figures.estimation import plot_case, plot_plants
     from tipover_monitor.report.progress import Progress
-    from tipover_monitor.report.validation import git_rev
+    from tipover_monitor.revision import git_rev
 
     out = Path(args.out)
     figs = out / 'figures'

@@ -23,25 +23,13 @@ from __future__ import annotations
 import argparse
 import datetime as _dt
 from pathlib import Path
-import subprocess
 import sys
 
 from tipover_monitor.report.command_line import report_parser
+from tipover_monitor.revision import git_rev
 
 REPO = Path(__file__).resolve().parents[2]
 N_STAGES = 8
-
-
-def git_rev() -> str:
-    """Short commit of the checkout, '+ uncommitted changes' if tracked files differ."""
-    try:
-        rev = subprocess.run(['git', 'rev-parse', '--short', 'HEAD'], cwd=REPO,
-                             capture_output=True, text=True, timeout=10).stdout.strip()
-        dirty = subprocess.run(['git', 'status', '--porcelain', '--untracked-files=no'],
-                               cwd=REPO, capture_output=True, text=True, timeout=10).stdout
-        return f'{rev}{" + uncommitted changes" if dirty.strip() else ""}' if rev else 'unknown'
-    except (OSError, subprocess.SubprocessError):
-        return 'unknown'
 
 
 def parser() -> argparse.ArgumentParser:
