@@ -188,8 +188,9 @@ def write_page(path: Path, campaigns: list[Run], model_form: list[Run], rev: str
              'from the output directories named below; `docs/campaigns.md` says what each '
              'figure means and what the numbers show.', '']
     for r in campaigns:
-        code = r.summary.get('code') or 'not recorded'
-        lines += campaign_section(r) + [f'(from `{r.path}`; the code of commit {code})', '']
+        code = (f'the code of commit {r.summary["code"]}' if r.summary.get('code') else
+                'its code not recorded: a run from before summary.json kept it')
+        lines += campaign_section(r) + [f'(from `{r.path}`; {code})', '']
     if model_form:
         lines += ['### Model-form study: the same scenarios and sensor seeds on other plants '
                   '(no limiter)', '',
