@@ -142,6 +142,15 @@ def _known_payload(est, mass):
     est.payload.known = True
 
 
+def _feed(est, t, q, tilt, p, e=0.0):
+    """One sample of each stream at ``t``, received 1 ms later: the arm angles ``q``, an IMU
+    at rest on ``tilt`` (``e`` added to its x axis), the chamber pressures ``p``."""
+    est.add(JointSample(t, q, None), t + 0.001)
+    est.add(ImuSample(t, (0.0, 0.0, 0.0), (G * math.sin(tilt) + e, 0.0, G * math.cos(tilt)),
+                      (0.0, math.sin(-tilt / 2), 0.0, math.cos(-tilt / 2))), t + 0.001)
+    est.add(HydraulicSample(t, tuple(p)), t + 0.001)  # type: ignore[arg-type]
+
+
 def _run(machine, strokes, cfg, seconds=3.0):
     """Samples of a still machine, its boom 1 mrad into the model's stop, read 3 mrad short
     of the stop's edge (a residual offset of the angle sensor), its head chamber at 24 MPa
@@ -158,12 +167,7 @@ def _run(machine, strokes, cfg, seconds=3.0):
     _known_payload(est, 3000.0)
     margins = []
     for k in range(int(seconds * 100)):
-        t = k * 0.01
-        e = 1e-3 * math.sin(1.7 * k)
-        est.add(JointSample(t, (hi - 0.003, float(truth[4])), None), t + 0.001)
-        est.add(ImuSample(t, (0.0, 0.0, 0.0), (G * math.sin(tilt) + e, 0.0, G * math.cos(tilt)),
-                          (0.0, math.sin(-tilt / 2), 0.0, math.cos(-tilt / 2))), t + 0.001)
-        est.add(HydraulicSample(t, tuple(p)), t + 0.001)  # type: ignore[arg-type]
+        _feed(est, k * 0.01, (hi - 0.003, float(truth[4])), tilt, p, 1e-3 * math.sin(1.7 * k))
         if est.x is not None:
             margins.append(_margin(est))
     return m_true, np.array(margins), est
@@ -197,10 +201,7 @@ def test_the_hold_waits_for_the_payload_estimate():
     first_valid = first_held = math.inf
     for k in range(200):
         t = k * 0.01
-        est.add(JointSample(t, (float(truth[3]), float(truth[4])), None), t + 0.001)
-        est.add(ImuSample(t, (0.0, 0.0, 0.0), (G * math.sin(tilt), 0.0, G * math.cos(tilt)),
-                          (0.0, math.sin(-tilt / 2), 0.0, math.cos(-tilt / 2))), t + 0.001)
-        est.add(HydraulicSample(t, tuple(float(v) for v in truth[14:18])), t + 0.001)
+        _feed(est, t, (float(truth[3]), float(truth[4])), tilt, [float(v) for v in truth[14:18]])
         if est.payload.valid and first_valid == math.inf:
             first_valid = t
         if est.hold.n_samples and first_held == math.inf:
@@ -252,10 +253,7 @@ def test_a_new_state_is_held_without_the_landing_wait(machine, strokes):
             est.hold._bearing_since = math.inf
             est._lose('test')
             n0 = est.hold.n_samples
-        est.add(JointSample(t, (hi - 0.003, float(truth[4])), None), t + 0.001)
-        est.add(ImuSample(t, (0.0, 0.0, 0.0), (G * math.sin(tilt), 0.0, G * math.cos(tilt)),
-                          (0.0, math.sin(-tilt / 2), 0.0, math.cos(-tilt / 2))), t + 0.001)
-        est.add(HydraulicSample(t, p), t + 0.001)
+        _feed(est, t, (hi - 0.003, float(truth[4])), tilt, p)
         if k >= 100 and est.hold.n_samples > n0:
             held_at.append(t)
     print(f'state lost at 1.00 s; held again from {held_at[0] if held_at else math.nan:.2f} s')

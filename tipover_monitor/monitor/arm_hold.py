@@ -84,16 +84,15 @@ class ArmHold:
     """Which joints are held, from one sample to the next (the release's hysteresis)."""
 
     def __init__(self) -> None:
-        self.held = [False, False]
         self.n_samples = 0          # samples with a joint held
         self._fn = np.empty(N_GA)
-        self._bearing_since = -math.inf   # bearing since the start: no wait then
+        self.restart()
 
     def restart(self) -> None:
         """A new state (``estimator_init``: settled statically on its springs, as at the start):
-        no landing to wait out. After a state loss the wait had let the read relief pressures
-        of an arm resting in its stops throw each new state off its edges within 0.5 s (8
-        losses in a row, standard 00592)."""
+        nothing held, no landing to wait out (bearing since the start). After a state loss the
+        wait had let the read relief pressures of an arm resting in its stops throw each new
+        state off its edges within 0.5 s (8 losses in a row, standard 00592)."""
         self.held = [False, False]
         self._bearing_since = -math.inf
 
